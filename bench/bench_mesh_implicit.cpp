@@ -63,10 +63,7 @@ int main(int argc, char** argv) {
     // Threads: TESSA_NUM_THREADS (run_mesh_implicit.sh sets 1; the goal is
     // per thread).
     tessa::MeshOptions mesh_options;
-    mesh_options.optimize.odt = false;
-    mesh_options.optimize.lloyd = false;
-    mesh_options.optimize.perturb = false;
-    mesh_options.optimize.exude = false;
+    mesh_options.optimize = tessa::OptimizeOptions::none();
 
     r.rss_before = tessa_bench::current_rss_bytes();
     const double cpu0 = tessa_bench::process_cpu_seconds();

@@ -24,6 +24,18 @@ void write_vtu(const std::string& path, const Mesh& mesh);
 void write_msh(const std::string& path, const Mesh& mesh);
 void write_off(const std::string& path, const Mesh& mesh);
 
+// Reads a medit .mesh file (ASCII; as write_medit writes it, and the common
+// subset other tools write: Vertices, Triangles, Tetrahedra with references;
+// other sections are skipped). Tetrahedra keep their reference as subdomain
+// (a reference <= 0 becomes 1), triangles theirs as patch, and the triangle
+// sides are recovered from the tetrahedra on each side. A vertex of a
+// triangle gets dimension 2 and its reference as index, any other vertex
+// dimension 3; weights are 0 (medit has no place for them). Tetrahedra are
+// reoriented positively. Throws InputError naming the path and the line for
+// an unreadable file, a malformed or truncated section, an index out of
+// range or a non-finite coordinate.
+Mesh read_medit(const std::string& path);
+
 // Shape quality of the tetrahedra. Angle and ratio figures are NaN when the
 // mesh has no tetrahedra; radius_edge_max is +infinity when a tetrahedron is
 // degenerate (flat, or with coincident corners), and radius_edge_mean is

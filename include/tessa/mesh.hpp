@@ -18,6 +18,27 @@ enum class StopReason {
 };
 const char* to_string(StopReason r);
 
+// Why an optimizer stopped.
+enum class OptimizeStop {
+  bound_reached,    // no tetrahedron below the sliver bound is left
+  time_limit,       // its time_limit was reached
+  converged,        // a smoother's moves fell below its convergence ratio
+  iteration_limit,  // a smoother's max_iteration_number was reached
+  cannot_improve,   // no move it tries improves the mesh any more
+  cancelled,        // the progress callback asked to stop
+};
+const char* to_string(OptimizeStop r);
+
+// What one optimizer did.
+struct OptimizerReport {
+  std::string name;  // "odt", "lloyd", "perturb", "exude"
+  OptimizeStop stop = OptimizeStop::cannot_improve;
+  double seconds = 0;
+  size_t iterations = 0;  // smoother iterations, or passes over the slivers
+  size_t moves = 0;       // vertex moves or weight changes kept
+  double min_dihedral_before = 0, min_dihedral_after = 0;  // degrees, over the mesh
+};
+
 struct StageTimes {
   double protect = 0, initialize = 0, refine = 0, optimize = 0, total = 0;  // seconds
 };
@@ -46,6 +67,8 @@ struct Mesh {
   // How the run that made it ended.
   StopReason stop_reason = StopReason::done;
   StageTimes times;
+  // The optimizers that ran, in order.
+  std::vector<OptimizerReport> optimization;
 };
 
 }  // namespace tessa

@@ -13,8 +13,55 @@ enum class Manifold {
   manifold_with_boundary,  // a manifold, possibly with boundary
 };
 
+// The global smoothers (ODT, Lloyd). Each iteration computes a target for
+// every free vertex (ODT: the volume-weighted mean of the circumcentres of
+// its Delaunay cells; Lloyd: the centroid of its Voronoi cell clipped to the
+// domain) and moves the vertices there, surface vertices projected back on
+// their surface. A vertex whose move is below freeze_bound times the length
+// of its shortest incident edge is frozen: it is not moved again unless a
+// neighbour moves. The smoother stops when every move of an iteration is
+// below `convergence` times that length, after max_iteration_number
+// iterations, or at time_limit seconds. 0 means no limit for the last two; a
+// smoother given neither stops by convergence alone, and at most after 1000
+// iterations.
+struct SmootherOptions {
+  bool enabled = false;
+  double time_limit = 0;         // seconds; 0: none
+  int max_iteration_number = 0;  // 0: none
+  double convergence = 0.02;     // in (0, 1)
+  double freeze_bound = 0.01;    // in [0, 1)
+};
+
+// The sliver perturber: moves vertices of tetrahedra whose smallest dihedral
+// angle is below sliver_bound (degrees) so as to raise it. sliver_bound 0
+// means "as high as it goes": the bound is raised step by step while every
+// tetrahedron below it could be improved.
+struct PerturberOptions {
+  bool enabled = true;
+  double time_limit = 0;    // seconds; 0: none
+  double sliver_bound = 0;  // degrees in [0, 90); 0: as high as it goes
+};
+
+// The sliver exuder: gives vertices weights (the triangulation is regular)
+// so that the tetrahedra whose smallest dihedral angle is below sliver_bound
+// leave the triangulation. sliver_bound 0: every tetrahedron it can improve.
+struct ExuderOptions {
+  bool enabled = true;
+  double time_limit = 0;    // seconds; 0: none
+  double sliver_bound = 0;  // degrees in [0, 90); 0: no bound
+};
+
+// Whatever is enabled runs in the order ODT, Lloyd, perturber, exuder.
 struct OptimizeOptions {
-  bool odt = false, lloyd = false, perturb = true, exude = true;
+  SmootherOptions odt, lloyd;
+  PerturberOptions perturb;
+  ExuderOptions exude;
+  // None of them.
+  static OptimizeOptions none() {
+    OptimizeOptions o;
+    o.perturb.enabled = o.exude.enabled = false;
+    return o;
+  }
 };
 
 // Progress report: stage name, vertices so far, fraction done when known (else

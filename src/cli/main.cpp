@@ -127,10 +127,10 @@ int run_mesh(const MeshArgs& a) {
   else if (a.manifold != "none")
     throw InputError("--manifold must be 'none', 'manifold' or 'with-boundary', not '" +
                      a.manifold + "'");
-  o.optimize.perturb = !a.no_perturb;
-  o.optimize.exude = !a.no_exude;
-  o.optimize.odt = a.odt;
-  o.optimize.lloyd = a.lloyd;
+  o.optimize.perturb.enabled = !a.no_perturb;
+  o.optimize.exude.enabled = !a.no_exude;
+  o.optimize.odt.enabled = a.odt;
+  o.optimize.lloyd.enabled = a.lloyd;
   const bool tty = isatty(STDERR_FILENO);
   if (tty)
     o.progress = [](const char* stage, size_t vertices, double) {

@@ -30,6 +30,24 @@ const char* to_string(StopReason r) {
   return "unknown";
 }
 
+const char* to_string(OptimizeStop r) {
+  switch (r) {
+    case OptimizeStop::bound_reached:
+      return "bound_reached";
+    case OptimizeStop::time_limit:
+      return "time_limit";
+    case OptimizeStop::converged:
+      return "converged";
+    case OptimizeStop::iteration_limit:
+      return "iteration_limit";
+    case OptimizeStop::cannot_improve:
+      return "cannot_improve";
+    case OptimizeStop::cancelled:
+      return "cancelled";
+  }
+  return "unknown";
+}
+
 QualityReport quality(const Mesh& mesh) {
   io::check_mesh(mesh, "quality report", /*require_finite=*/false);
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

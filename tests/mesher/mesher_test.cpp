@@ -33,7 +33,7 @@ MeshCriteria sphere_criteria(double s) {
 
 MeshOptions no_optimization() {
   MeshOptions o;
-  o.optimize.perturb = o.optimize.exude = false;
+  o.optimize = OptimizeOptions::none();
   o.validate = true;
   return o;
 }
