@@ -25,3 +25,15 @@ if(CGAL_FOUND)
   target_link_libraries(bench_cgal_mesh_implicit PRIVATE CGAL::CGAL)
   target_compile_options(bench_cgal_mesh_implicit PRIVATE -Wno-error)
 endif()
+
+# Mesh optimization (perturbation and exudation after refinement): Tessa's
+# make_mesh or standalone optimizers and, when CGAL is installed,
+# perturb_mesh_3 and exude_mesh_3 with make_mesh_3's defaults, on the cases of
+# bench_optimize.hpp; run_mesh_optimize.sh runs both.
+add_executable(bench_mesh_optimize bench_mesh_optimize.cpp)
+target_link_libraries(bench_mesh_optimize PRIVATE tessa_internal)
+if(CGAL_FOUND)
+  add_executable(bench_cgal_mesh_optimize bench_cgal_mesh_optimize.cpp)
+  target_link_libraries(bench_cgal_mesh_optimize PRIVATE CGAL::CGAL)
+  target_compile_options(bench_cgal_mesh_optimize PRIVATE -Wno-error)
+endif()

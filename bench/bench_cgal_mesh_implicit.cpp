@@ -8,44 +8,17 @@
 //   bench_cgal_mesh_implicit --shape sphere --size S [--facet-angle 30]
 //       [--radius-edge 2] [--facet-distance D] [--out file.mesh]
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/File_medit.h>
-#include <CGAL/Labeled_mesh_domain_3.h>
-#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
-#include <CGAL/Mesh_criteria_3.h>
-#include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/make_mesh_3.h>
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <string>
-#include <unordered_set>
 
+#include "bench_cgal_mesh.hpp"
 #include "bench_implicit.hpp"
 
-namespace {
-
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using Domain = CGAL::Labeled_mesh_domain_3<Kernel>;
-using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
-using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
-using Criteria = CGAL::Mesh_criteria_3<Tr>;
-
-// Distinct vertices of the facets and cells in the complex (the triangulation
-// may also hold vertices that no element of the mesh uses).
-uint64_t count_complex_vertices(const C3t3& c3t3) {
-  std::unordered_set<const void*> seen;
-  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
-    for (int i = 0; i < 4; ++i) seen.insert(&*c->vertex(i));
-  for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f)
-    for (int i = 1; i < 4; ++i) seen.insert(&*f->first->vertex((f->second + i) % 4));
-  return seen.size();
-}
-
-}  // namespace
+using namespace tessa_bench::cgal;
 
 int main(int argc, char** argv) {
   namespace params = CGAL::parameters;
@@ -92,12 +65,7 @@ int main(int argc, char** argv) {
   // features): none on a smooth surface, printed to show it.
   std::string extra = "corners=" + std::to_string(c3t3.number_of_vertices_in_complex());
   if (!options.out.empty()) {
-    std::ofstream out(options.out);
-    // rebind = false, show_patches = true: each boundary facet once, labelled
-    // by its surface patch (the default writes it twice, once per side).
-    CGAL::IO::output_to_medit(out, c3t3, false, true);
-    out.close();
-    if (!out) {
+    if (!write_medit(options.out, c3t3)) {
       std::fprintf(stderr, "bench_cgal_mesh_implicit: cannot write '%s'\n", options.out.c_str());
       return 2;
     }

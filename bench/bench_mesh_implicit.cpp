@@ -18,26 +18,9 @@
 #include <exception>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "bench_implicit.hpp"
 #include "tessa/tessa.hpp"
-
-namespace {
-
-// Distinct vertices of the triangles and tetrahedra (as CGAL's side counts).
-uint64_t count_complex_vertices(const tessa::Mesh& mesh) {
-  std::vector<char> used(mesh.vertices.size(), 0);
-  for (const auto& t : mesh.tetrahedra)
-    for (uint32_t v : t) used[v] = 1;
-  for (const auto& t : mesh.triangles)
-    for (uint32_t v : t) used[v] = 1;
-  uint64_t n = 0;
-  for (char u : used) n += u;
-  return n;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const tessa_bench::ImplicitOptions options = tessa_bench::parse_mesh_options(argc, argv);
@@ -74,7 +57,9 @@ int main(int argc, char** argv) {
     r.peak_rss = tessa_bench::peak_rss_bytes();  // before any untimed work below
 
     r.vertices = mesh.vertices.size();
-    r.complex_vertices = count_complex_vertices(mesh);
+    // Distinct vertices of the triangles and tetrahedra (as CGAL's side counts).
+    r.complex_vertices =
+        tessa_bench::count_used_vertices(mesh.vertices.size(), mesh.tetrahedra, mesh.triangles);
     r.facets = mesh.triangles.size();
     r.cells = mesh.tetrahedra.size();
 

@@ -150,22 +150,8 @@ if ((${#checked[@]})); then
       status=1
       continue
     fi
-    json=$("$python" "$check_tool" "$file" --sphere 1)
-    rc=$?
-    ((rc == 0)) || status=1
-    printf '%s\n' "$json" | "$python" -c '
-import json, sys
-lib, size = sys.argv[1], sys.argv[2]
-r = json.loads(sys.stdin.read())
-if "error" in r:
-    print("meshcheck s=%s %-5s error: %s" % (size, lib, r["error"]))
-    sys.exit(0)
-print("meshcheck s=%s %-5s valid=%s closed_manifold=%s dihedral min=%s max=%s "
-      "radius_edge_max=%s sphere_max_abs_error=%.2e vertices=%d tetrahedra=%d" % (
-          size, lib, str(r["valid"]).lower(), str(r["boundary_closed_manifold"]).lower(),
-          r["dihedral_min"], r["dihedral_max"], r["radius_edge_max"],
-          r.get("sphere_max_abs_error", float("nan")), r["vertices"], r["tetrahedra"]))
-' "$lib" "$check_size"
+    "$python" "$script_dir/meshcheck_summary.py" "$check_tool" "s=$check_size $(printf %-5s "$lib")" "$file" \
+      --sphere 1 || status=1
   done
 fi
 exit $status
