@@ -32,23 +32,28 @@ struct SmootherOptions {
   double freeze_bound = 0.01;    // in [0, 1)
 };
 
-// The sliver perturber: moves vertices of tetrahedra whose smallest dihedral
-// angle is below sliver_bound (degrees) so as to raise it. sliver_bound 0
-// means "as high as it goes": the bound is raised step by step while every
-// tetrahedron below it could be improved.
+// The sliver perturber: moves vertices of the tetrahedra whose smallest
+// dihedral angle is below sliver_bound (degrees), worst first, so as to raise
+// it, until none is left below the bound or no move improves one (passes are
+// repeated while they improve something). sliver_bound 0 means "as high as it
+// goes": the bound starts just above the worst angle and rises by 1 degree
+// while the passes at a bound still improve something, up to 40 degrees; it
+// gives the best meshes and takes far longer (minutes for 25,000 vertices),
+// so the default is a fixed 15 degrees.
 struct PerturberOptions {
   bool enabled = true;
-  double time_limit = 0;    // seconds; 0: none
-  double sliver_bound = 0;  // degrees in [0, 90); 0: as high as it goes
+  double time_limit = 0;     // seconds; 0: none
+  double sliver_bound = 15;  // degrees in [0, 90); 0: as high as it goes
 };
 
 // The sliver exuder: gives vertices weights (the triangulation is regular)
 // so that the tetrahedra whose smallest dihedral angle is below sliver_bound
-// leave the triangulation. sliver_bound 0: every tetrahedron it can improve.
+// leave the triangulation, worst first; a weight is kept only when it raises
+// the smallest angle around its vertex. sliver_bound 0 means 30 degrees.
 struct ExuderOptions {
   bool enabled = true;
-  double time_limit = 0;    // seconds; 0: none
-  double sliver_bound = 0;  // degrees in [0, 90); 0: no bound
+  double time_limit = 0;     // seconds; 0: none
+  double sliver_bound = 18;  // degrees in [0, 90); 0: 30
 };
 
 // Whatever is enabled runs in the order ODT, Lloyd, perturber, exuder.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <string>
 
@@ -157,6 +158,33 @@ void Refiner::update_after_insertion(VertexId v) {
   }
 }
 
+void Refiner::update_after_move() {
+  grow_arrays();
+  // Every deleted slot first drops its facets (from both sides: the outer
+  // side is rewritten below from the created side), so that a reused slot
+  // starts clean.
+  for (TetId t : tri_.last_removed_tets()) {
+    for (int f = 0; f < 4; ++f)
+      if (tets_[t].rmask >> f & 1) facet_info_.erase(4 * t + uint32_t(f));
+    tets_[t].rmask = 0;
+  }
+  std::vector<TetId>& created = created_sorted_;
+  created.assign(tri_.last_created_tets().begin(), tri_.last_created_tets().end());
+  std::sort(created.begin(), created.end());
+  for (TetId t : created) {
+    ++tets_[t].version;
+    tets_[t].rmask = 0;
+    update_tet(t);
+  }
+  // A facet between two created tetrahedra once (from the lower id); one
+  // between a created and an old tetrahedron from the created side.
+  for (TetId t : created)
+    for (int f = 0; f < 4; ++f) {
+      const TetId n = tri_.neighbor(t, f);
+      if (t < n || !std::binary_search(created.begin(), created.end(), n)) update_facet(t, f);
+    }
+}
+
 void Refiner::update_tet(TetId t) {
   if (tri_.is_infinite(t)) {
     tets_[t].label = -1;
@@ -173,7 +201,8 @@ void Refiner::update_tet(TetId t) {
   const int sub = domain_.subdomain(tets_[t].cc);
   tets_[t].label = sub;
   double priority;
-  if (sub > 0 && cell_is_bad(t, priority)) cell_queue_.push({priority, t, tets_[t].version, false});
+  if (queueing_ && sub > 0 && cell_is_bad(t, priority))
+    cell_queue_.push({priority, t, tets_[t].version, false});
 }
 
 void Refiner::clear_facet(TetId t, int f) {
@@ -181,6 +210,21 @@ void Refiner::clear_facet(TetId t, int f) {
     facet_info_.erase(4 * t + uint32_t(f));
     tets_[t].rmask &= uint8_t(~(1u << f));
   }
+}
+
+std::optional<SurfacePoint> Refiner::crossing(const Vec3& a, const Vec3& b, bool ray) {
+  if (queueing_) return ray ? domain_.intersect_ray(a, b) : domain_.intersect(a, b);
+  if (crossings_.empty()) crossings_.resize(4096);
+  uint64_t h = ray;
+  for (double x : {a.x, a.y, a.z, b.x, b.y, b.z}) {
+    uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    h = (h ^ u) * 0x9E3779B97F4A7C15ull;
+  }
+  Crossing& c = crossings_[(h >> 40) & (crossings_.size() - 1)];
+  if (c.used && c.ray == ray && c.a == a && c.b == b) return c.result;
+  c = {a, b, ray, true, ray ? domain_.intersect_ray(a, b) : domain_.intersect(a, b)};
+  return c.result;
 }
 
 void Refiner::update_facet(TetId t, int f) {
@@ -193,12 +237,12 @@ void Refiner::update_facet(TetId t, int f) {
   // (A facet through the ghost has two infinite sides, both labelled 0.)
   std::optional<SurfacePoint> s;
   if (tets_[t].label >= 0 && tets_[n].label >= 0) {
-    s = domain_.intersect(tets_[t].cc, tets_[n].cc);
+    s = crossing(tets_[t].cc, tets_[n].cc, false);
   } else {
     const TetId fin = tets_[t].label >= 0 ? t : n;
     const int ff = fin == t ? f : g;
     const auto d = tri_.dual(fin, ff);
-    s = domain_.intersect_ray(d.source, d.target_or_direction);
+    s = crossing(d.source, d.target_or_direction, true);
   }
   if (!s) return;  // labels differ but the oracle saw no crossing: not restricted
   const FacetInfo info{s->point, s->patch};
@@ -207,7 +251,7 @@ void Refiner::update_facet(TetId t, int f) {
   tets_[t].rmask |= uint8_t(1u << f);
   tets_[n].rmask |= uint8_t(1u << g);
   double priority;
-  if (facet_is_bad(t, f, info, priority))
+  if (queueing_ && facet_is_bad(t, f, info, priority))
     facet_queue_.push({priority, 4 * t + uint32_t(f), tets_[t].version, false});
 }
 

@@ -52,6 +52,27 @@ class Refiner {
   const Triangulation& triangulation() const { return tri_; }
   size_t facets_in_complex() const { return facet_info_.size() / 2; }
 
+  // --- the complex, for the optimizers (src/optimize) ----------------------
+  // They move vertices with Triangulation::move and then call
+  // update_after_move(), which relabels what the move changed: the
+  // tetrahedra it created, the facets of their boundary and inside. No
+  // refinement queue is fed while `queueing` is off.
+  Triangulation& mutable_triangulation() { return tri_; }
+  void update_after_move();
+  void set_queueing(bool on) { queueing_ = on; }
+  const Domain& domain() const { return domain_; }
+  // Subdomain of t (0 outside, -1 infinite) and the point that decided it.
+  int label(TetId t) const { return tets_[t].label; }
+  // Bumped whenever slot t gets new content (or is relabelled).
+  uint32_t version(TetId t) const { return tets_[t].version; }
+  const Vec3& label_point(TetId t) const { return tets_[t].cc; }
+  // Facet f of t is in the complex (a boundary or interface facet).
+  bool in_complex(TetId t, int f) const { return tets_[t].rmask >> f & 1; }
+  uint8_t complex_mask(TetId t) const { return tets_[t].rmask; }
+  const FacetInfo& facet(TetId t, int f) const { return *facet_info_.find(4 * t + uint32_t(f)); }
+  int vertex_dimension(VertexId v) const { return vdim_[v]; }
+  int vertex_index(VertexId v) const { return vindex_[v]; }
+
  private:
   struct Entry {
     double priority;
@@ -122,6 +143,18 @@ class Refiner {
   double sin2_angle_ = 0;        // sin^2 of the facet angle bound
   double min_facet_radius_ = 0;  // facets this small are never refined: the oracle's error bound
   size_t insertions_ = 0;
+  bool queueing_ = true;
+  // The optimizers undo moves, which recomputes the same crossings: a small
+  // direct-mapped cache of oracle crossings by their exact query (segment
+  // endpoints, or ray origin and direction) answers those.
+  struct Crossing {
+    Vec3 a, b;
+    bool ray = false, used = false;
+    std::optional<SurfacePoint> result;
+  };
+  std::vector<Crossing> crossings_;
+  std::optional<SurfacePoint> crossing(const Vec3& a, const Vec3& b, bool ray);
+  std::vector<TetId> created_sorted_;  // scratch of update_after_move
 };
 
 }  // namespace tessa::mesher

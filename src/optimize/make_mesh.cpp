@@ -1,9 +1,10 @@
-// make_mesh and refine_mesh: the driver over the named stages (mesher layer).
-// Reads top to bottom: check criteria, initialize, refine, (optimize), extract;
-// each stage timed.
+// make_mesh and refine_mesh: the driver over the named stages. Reads top to
+// bottom: check criteria, initialize, refine, optimize, extract; each stage
+// timed. (It sits in the optimize layer, the highest one it calls.)
 #include <chrono>
 
 #include "mesher/refiner.hpp"
+#include "optimize/optimizers.hpp"
 #include "tessa/error.hpp"
 #include "tessa/tessa.hpp"
 
@@ -19,6 +20,11 @@ Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& 
          const Mesh* start) {
   const auto t0 = std::chrono::steady_clock::now();
   check_criteria(criteria);
+  const OptimizeOptions& opt = options.optimize;
+  if (opt.odt.enabled) optimize::check_options(opt.odt, "odt");
+  if (opt.lloyd.enabled) optimize::check_options(opt.lloyd, "lloyd");
+  if (opt.perturb.enabled) optimize::check_options(opt.perturb);
+  if (opt.exude.enabled) optimize::check_options(opt.exude);
   mesher::Refiner refiner(domain, criteria, options);
   StageTimes times;
   auto t = std::chrono::steady_clock::now();
@@ -35,10 +41,22 @@ Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& 
     if (!report.ok)
       throw InternalError("invalid triangulation after refinement: " + report.message);
   }
-  // Optimization comes with its own issue; options.optimize is accepted and
-  // has no effect yet.
+  std::vector<OptimizerReport> reports;
+  if (why != StopReason::cancelled) {
+    t = std::chrono::steady_clock::now();
+    optimize::Mover mover(refiner);
+    optimize::run_optimizers(mover, opt, options.seed, options.progress, reports);
+    times.optimize = seconds_since(t);
+    if (options.validate) {
+      const auto report = refiner.triangulation().validate();
+      if (!report.ok)
+        throw InternalError("invalid triangulation after optimization: " + report.message);
+    }
+  }
   Mesh mesh = refiner.extract();
   mesh.stop_reason = why;
+  if (start) mesh.optimization = start->optimization;
+  mesh.optimization.insert(mesh.optimization.end(), reports.begin(), reports.end());
   times.total = seconds_since(t0);
   mesh.times = times;
   return mesh;

@@ -70,6 +70,8 @@ struct Triangulation::Scratch {
     bool operator<(const FacetKey& o) const { return k < o.k; }
   };
   std::vector<TetId> star, seeds, inside, main_of;
+  // move
+  std::vector<TetId> removed_first, created_first, removed_all, created_all;
   std::vector<VertexId> link;
   std::vector<FacetKey> facets;
   std::vector<uint32_t> wall;
@@ -894,49 +896,62 @@ void Triangulation::remove_impl(VertexId v) {
                         ": the link triangulation lost vertices");
   auto to_main = [&](VertexId s) { return s == kGhost ? kGhost : S.link[s]; };
 
-  // Every facet of the sub-triangulation, keyed by its sorted main ids.
-  using FacetKey = Scratch::FacetKey;
-  std::vector<FacetKey>& facets = S.facets;
-  facets.clear();
-  sub.for_each_tet([&](TetId t) {
-    for (int f = 0; f < 4; ++f) {
-      std::array<VertexId, 3> k;
-      for (int i = 0; i < 3; ++i) k[i] = to_main(sub.vertex(t, kFacet[f][i]));
-      std::sort(k.begin(), k.end());
-      facets.push_back({k, 4 * t + uint32_t(f)});
-    }
-  });
-  std::sort(facets.begin(), facets.end());
-
-  // Hole boundary facet -> the sub facet slot on the hole's side.
+  // Hole boundary facet -> the sub facet slot on the hole's side: the hole's
+  // facets go into a small open-addressing table keyed by their sorted main
+  // ids, and one scan of the sub-triangulation's facets finds each (with the
+  // same cyclic order: v is on the positive side of the hole facet, and so is
+  // the apex of the sub tetrahedron on the hole's side).
   const size_t sub_cap = sub.tet_capacity();
   std::vector<uint32_t>& wall = S.wall;  // sub slot -> outer main slot
   wall.assign(4 * sub_cap, kNoTet);
+  using FacetKey = Scratch::FacetKey;
+  std::vector<FacetKey>& table = S.facets;  // k: sorted ids; slot: index in S.star
+  size_t cap = 16;
+  while (cap < 2 * S.star.size()) cap *= 2;
+  table.assign(cap, FacetKey{{kNoVertex, kNoVertex, kNoVertex}, kNoTet});
+  auto hash = [&](const std::array<VertexId, 3>& k) {
+    return size_t((uint64_t(k[0]) * 0x9E3779B97F4A7C15ull ^ uint64_t(k[1]) * 0xC2B2AE3D27D4EB4Full ^
+                   uint64_t(k[2]) * 0x165667B19E3779F9ull) >>
+                  40) &
+           (cap - 1);
+  };
+  for (size_t i = 0; i < S.star.size(); ++i) {
+    const TetId t = S.star[i];
+    const int f = index_of(t, v);
+    std::array<VertexId, 3> k;
+    for (int j = 0; j < 3; ++j) k[j] = tets_[8 * t + kFacet[f][j]];
+    std::sort(k.begin(), k.end());
+    size_t h = hash(k);
+    while (table[h].slot != kNoTet) h = (h + 1) & (cap - 1);
+    table[h] = {k, uint32_t(i)};
+  }
   std::vector<TetId>& seeds = S.seeds;
   seeds.clear();
-  for (TetId t : S.star) {
-    const int f = index_of(t, v);
-    VertexId fv[3];
-    for (int i = 0; i < 3; ++i) fv[i] = tets_[8 * t + kFacet[f][i]];
-    std::array<VertexId, 3> k = {fv[0], fv[1], fv[2]};
-    std::sort(k.begin(), k.end());
-    auto it = std::lower_bound(facets.begin(), facets.end(), FacetKey{k, 0});
-    uint32_t found = kNoTet;
-    for (; it != facets.end() && it->k == k; ++it) {
-      const TetId st = it->slot >> 2;
-      const int sf = int(it->slot & 3);
+  size_t matched = 0;
+  sub.for_each_tet([&](TetId st) {
+    for (int sf = 0; sf < 4; ++sf) {
       VertexId sv[3];
-      for (int i = 0; i < 3; ++i) sv[i] = to_main(sub.vertex(st, kFacet[sf][i]));
-      // v is on the positive side of fv; the sub tetrahedron on the hole's side
-      // has its apex on the positive side too, i.e. the same cyclic order.
-      if (same_cyclic_order(fv, sv)) found = it->slot;
+      for (int j = 0; j < 3; ++j) sv[j] = to_main(sub.vertex(st, kFacet[sf][j]));
+      std::array<VertexId, 3> k = {sv[0], sv[1], sv[2]};
+      std::sort(k.begin(), k.end());
+      for (size_t h = hash(k); table[h].slot != kNoTet; h = (h + 1) & (cap - 1)) {
+        if (table[h].k != k) continue;
+        const TetId t = S.star[table[h].slot];
+        const int f = index_of(t, v);
+        VertexId fv[3];
+        for (int j = 0; j < 3; ++j) fv[j] = tets_[8 * t + kFacet[f][j]];
+        if (same_cyclic_order(fv, sv)) {
+          wall[4 * st + sf] = tets_[8 * t + 4 + f];
+          seeds.push_back(st);
+          ++matched;
+        }
+        break;
+      }
     }
-    if (found == kNoTet)
-      throw InternalError("triangulation: removal of vertex " + std::to_string(v) +
-                          ": a facet of the hole is missing from the link triangulation");
-    wall[found] = tets_[8 * t + 4 + f];
-    seeds.push_back(found >> 2);
-  }
+  });
+  if (matched != S.star.size())
+    throw InternalError("triangulation: removal of vertex " + std::to_string(v) +
+                        ": a facet of the hole is missing from the link triangulation");
   // Flood the hole's side from the walls.
   std::vector<TetId>& inside = S.inside;
   inside.clear();
@@ -1015,19 +1030,97 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   if (n_active_vertices_ <= 4)
     throw InputError("triangulation: cannot move vertex " + std::to_string(v) +
                      ": it is one of the last four vertices");
-  remove_impl(v);
   if (w != 0.0 && !weighted_) {
     weighted_ = true;
     weights_.assign(points_.size(), 0.0);
   }
   if (weighted_ && scratch_->vertex_stamp.size() < points_.size())
     scratch_->vertex_stamp.resize(points_.capacity(), 0);
+  if (move_in_place(v, p, w)) return InsertStatus::inserted;
+
+  // The star changes: remove, then insert at the new place. The lists of
+  // deleted and created tetrahedra cover both steps: deleted = the old star
+  // and the old tetrahedra the insertion destroyed; created = what is alive
+  // of both steps' new tetrahedra.
+  Scratch& S = *scratch_;
+  remove_impl(v);
+  S.removed_first.assign(cavity_.begin(), cavity_.end());
+  S.created_first.assign(created_.begin(), created_.end());
+  std::sort(S.created_first.begin(), S.created_first.end());
   points_[v] = p;
   if (weighted_) weights_[v] = w;
   vstate_[v] = VertexState::pending;
   const TetId hint = last_tet_;
   const InsertResult r = insert_vertex(v, hint);
+  // insert_vertex set cavity_/created_ to its own step (and left them as the
+  // removal's if v ended up hidden or a duplicate).
+  const bool inserted = r.status == InsertStatus::inserted;
+  std::vector<TetId>& removed = S.removed_all;
+  std::vector<TetId>& created = S.created_all;
+  removed = S.removed_first;
+  created.clear();
+  if (inserted) {
+    std::vector<TetId> second(cavity_.begin(), cavity_.end());
+    std::sort(second.begin(), second.end());
+    for (TetId t : second)
+      if (!std::binary_search(S.created_first.begin(), S.created_first.end(), t))
+        removed.push_back(t);
+    for (TetId t : S.created_first)
+      if (!std::binary_search(second.begin(), second.end(), t)) created.push_back(t);
+    created.insert(created.end(), created_.begin(), created_.end());
+  } else {
+    created = S.created_first;
+  }
+  cavity_.assign(removed.begin(), removed.end());
+  created_.assign(created.begin(), created.end());
   return r.status;
+}
+
+// The move keeps the star's combinatorics when every tetrahedron of the star
+// stays positively oriented and every facet of the star stays locally
+// regular (the rest of the triangulation does not see v): then only the
+// point changes, and the star is both the deleted and the created set. Hull
+// vertices take the general path.
+bool Triangulation::move_in_place(VertexId v, const Vec3& p, double w) {
+  Scratch& S = *scratch_;
+  S.star.clear();
+  incident_tets(v, S.star);
+  for (TetId t : S.star)
+    if (is_infinite(t)) return false;
+  const Vec3 old_p = points_[v];
+  const double old_w = weight(v);
+  points_[v] = p;
+  if (weighted_) weights_[v] = w;
+  bool ok = true;
+  for (TetId t : S.star) {
+    const VertexId* q = &tets_[8 * t];
+    if (orient3d(points_[q[0]], points_[q[1]], points_[q[2]], points_[q[3]]) <= 0) {
+      ok = false;
+      break;
+    }
+  }
+  for (size_t i = 0; ok && i < S.star.size(); ++i) {
+    const TetId t = S.star[i];
+    const int iv = index_of(t, v);
+    for (int f = 0; f < 4 && ok; ++f) {
+      const TetId n = neighbor(t, f);
+      const VertexId x = tets_[8 * n + mirror_index(t, f)];
+      if (f == iv) {
+        ok = !conflict(n, v);  // the facet opposite v: v against the outer tetrahedron
+      } else if (t < n) {      // a facet through v, shared by two star tetrahedra
+        ok = !conflict(t, x);
+      }
+    }
+  }
+  if (!ok) {
+    points_[v] = old_p;
+    if (weighted_) weights_[v] = old_w;
+    return false;
+  }
+  cavity_.assign(S.star.begin(), S.star.end());
+  created_.assign(S.star.begin(), S.star.end());
+  last_tet_ = S.star.front();
+  return true;
 }
 
 // ---------------------------------------------------------------------------

@@ -132,7 +132,13 @@ class Triangulation {
   // Changes the position and/or weight of an active vertex, keeping its id;
   // the result is the regular triangulation of the updated set. Returns the
   // status of the re-insertion (inserted, or hidden/duplicate, in which case
-  // the vertex has left the triangulation and is in state hidden).
+  // the vertex has left the triangulation and is in state hidden). When the
+  // star keeps its combinatorics only the point changes (no tetrahedron is
+  // rebuilt). Afterwards last_removed_tets() lists the tetrahedra that
+  // existed before and were deleted or changed, last_created_tets() the
+  // tetrahedra that are new or changed (ids may appear in both: slots are
+  // reused). Moving a vertex back restores the same triangulation
+  // (uniqueness), possibly with other tetrahedron ids.
   InsertStatus move(VertexId v, const Vec3& p, double weight);
   InsertStatus move(VertexId v, const Vec3& p) { return move(v, p, weight(v)); }
 
@@ -267,6 +273,7 @@ class Triangulation {
     tets_[8 * u + 4 + g] = 4 * t + uint32_t(f);
   }
   void remove_impl(VertexId v);
+  bool move_in_place(VertexId v, const Vec3& p, double w);
 
   template <class T>
   using Array = std::vector<T, util::HugePageAllocator<T>>;

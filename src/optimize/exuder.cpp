@@ -1,0 +1,239 @@
+// The sliver exuder (Cheng, Dey, Edelsbrunner, Facello and Teng, "Sliver
+// exudation", 2000): raises the weight of a vertex of each sliver, worst
+// first, so that the regular triangulation flips the sliver away.
+//
+// As the weight w of vertex v grows, v's star grows too: a tetrahedron o
+// outside the star, across a facet of its boundary, joins when w passes
+// o's critical weight |p - c_o|^2 - W_o (c_o, W_o: centre and squared radius
+// of o's orthogonal sphere), i.e. when (p, w) comes in conflict with o. The
+// exuder walks these events in increasing order up to the largest weight
+// allowed (0.3 times the squared shortest edge at v, which keeps every
+// vertex a vertex: no point can hide another), predicts the smallest angle
+// of the star (a cone from v over the boundary) in every interval, and tries
+// the best interval's middle weight for real (mover.hpp keeps the complex up
+// to date and undoes the change when it is not an improvement).
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+#include "geometry/constructions.hpp"
+#include "geometry/predicates.hpp"
+#include "optimize/optimizers.hpp"
+#include "optimize/run_clock.hpp"
+
+namespace tessa::optimize {
+
+namespace {
+
+constexpr double kMaxWeightRatio = 0.3;  // of the squared shortest edge
+constexpr double kAutoBound = 30.0;      // sliver_bound 0: tetrahedra below this are worked on
+
+struct Sliver {
+  double angle;
+  TetId t;
+  uint32_t version;
+  bool operator>(const Sliver& o) const { return angle > o.angle || (angle == o.angle && t > o.t); }
+};
+
+class Exuder {
+ public:
+  explicit Exuder(Mover& m) : m_(m), tri_(m.tri()) {}
+
+  // Best weight for v and the predicted smallest angle of its star with it;
+  // false when no weight is predicted to beat `current`.
+  bool best_weight(VertexId v, double current, double& weight, double& predicted);
+  bool improve(TetId t);
+
+ private:
+  struct BFacet {
+    VertexId a, b, c;    // (a, b, c, v) is positively oriented
+    TetId outer, inner;  // the tetrahedra across and inside (in the prestar)
+    int label;           // subdomain of the star tetrahedron on this facet (predicted)
+    bool alive;
+    bool visible;  // (a, b, c, v) positive, or through the ghost
+  };
+  double critical_weight(TetId o, const Vec3& p) const;
+  double evaluate(const Vec3& p, double w, double beat) const;
+  bool in_prestar(TetId t) const { return std::find(pre_.begin(), pre_.end(), t) != pre_.end(); }
+
+  Mover& m_;
+  const triangulation::Triangulation& tri_;
+  std::vector<BFacet> facets_;
+  std::vector<TetId> pre_;
+};
+
+double Exuder::critical_weight(TetId o, const Vec3& p) const {
+  const VertexId* q = tri_.vertices(o);
+  const auto z = geometry::weighted_circumcenter(
+      tri_.point(q[0]), tri_.weight(q[0]), tri_.point(q[1]), tri_.weight(q[1]), tri_.point(q[2]),
+      tri_.weight(q[2]), tri_.point(q[3]), tri_.weight(q[3]), 0x1p-24);
+  if (!z) return INFINITY;
+  const double W = squared_distance(*z, tri_.point(q[0])) - tri_.weight(q[0]);
+  return squared_distance(p, *z) - W;
+}
+
+// Smallest angle of the cone from (p, w) over the boundary, stopping as soon
+// as it is <= beat. A cone tetrahedron over a facet of an outside
+// tetrahedron is predicted outside, unless it would be the worst: then the
+// oracle is asked where its power centre lies (next to the boundary the
+// centres cross the surface as weights change).
+double Exuder::evaluate(const Vec3& p, double w, double beat) const {
+  double m = 180;
+  for (const BFacet& f : facets_) {
+    if (!f.alive || f.label < 0) continue;
+    const Vec3 &a = tri_.point(f.a), &b = tri_.point(f.b), &c = tri_.point(f.c);
+    const double angle = fast_min_dihedral(a, b, c, p);
+    if (angle >= m) continue;
+    if (f.label == 0) {
+      const auto z = geometry::weighted_circumcenter(a, tri_.weight(f.a), b, tri_.weight(f.b), c,
+                                                     tri_.weight(f.c), p, w, 0x1p-24);
+      if (!z || m_.domain().subdomain(*z) <= 0) continue;
+    }
+    m = angle;
+    if (m <= beat) return m;
+  }
+  return m;
+}
+
+bool Exuder::best_weight(VertexId v, double current, double& weight, double& predicted) {
+  const Vec3 p = tri_.point(v);
+  const double w0 = tri_.weight(v);
+  const double L = m_.shortest_edge(v);
+  const double w_max = kMaxWeightRatio * L * L;
+  if (!(w_max > w0)) return false;
+  facets_.clear();
+  pre_.clear();
+  using Event = std::pair<double, TetId>;
+  std::priority_queue<Event, std::vector<Event>, std::greater<>> events;
+  for (TetId t : m_.star(v)) pre_.push_back(t);
+  for (TetId t : pre_) {
+    const int iv = tri_.index_of(t, v);
+    const TetId o = tri_.neighbor(t, iv);
+    const auto& k = triangulation::kFacet[iv];
+    facets_.push_back({tri_.vertex(t, k[0]), tri_.vertex(t, k[1]), tri_.vertex(t, k[2]), o, t,
+                       m_.complex().label(t), true, true});
+    if (!tri_.is_infinite(o)) events.push({critical_weight(o, p), o});
+  }
+  // Tetrahedra with nearly equal critical weights (the cospherical points of
+  // a sliver) join one by one here, and the cone over the intermediate
+  // boundary need not be a triangulation: only configurations whose every
+  // boundary facet faces v are evaluated.
+  size_t invisible = 0;
+  bool found = false;
+  predicted = current;
+  while (!events.empty()) {
+    const auto [c, o] = events.top();
+    events.pop();
+    if (c >= w_max) break;
+    if (in_prestar(o)) continue;
+    // o joins: its facets toward the prestar close, the others open.
+    pre_.push_back(o);
+    const int lo = m_.complex().label(o);
+    for (int g = 0; g < 4; ++g) {
+      const TetId n = tri_.neighbor(o, g);
+      if (in_prestar(n)) {
+        for (BFacet& f : facets_)
+          if (f.alive && f.outer == o && f.inner == n) {
+            f.alive = false;
+            invisible -= !f.visible;
+          }
+        continue;
+      }
+      // The new star fills the region from v: v must lie on o's side of the
+      // facet, like o's own apex (kFacet order).
+      const auto& k = triangulation::kFacet[g];
+      const VertexId a = tri_.vertex(o, k[0]), b = tri_.vertex(o, k[1]), cc = tri_.vertex(o, k[2]);
+      const bool ghost =
+          a == triangulation::kGhost || b == triangulation::kGhost || cc == triangulation::kGhost;
+      const bool visible =
+          ghost || geometry::orient3d(tri_.point(a), tri_.point(b), tri_.point(cc), p) > 0;
+      invisible += !visible;
+      facets_.push_back({a, b, cc, n, o, lo, true, visible});
+      if (!tri_.is_infinite(n)) events.push({critical_weight(n, p), n});
+    }
+    if (invisible) continue;
+    const double low = std::max(c, w0);
+    const double next = events.empty() ? w_max : std::min(events.top().first, w_max);
+    if (!(next > low)) continue;  // an empty interval
+    const double w = 0.5 * (low + next);
+    const double value = evaluate(p, w, predicted);
+    if (value > predicted) {
+      predicted = value;
+      weight = w;
+      found = true;
+    }
+  }
+  return found;
+}
+
+bool Exuder::improve(TetId t) {
+  struct Option {
+    double predicted, weight;
+    VertexId v;
+    double before;
+  };
+  std::vector<Option> opts;
+  for (int i = 0; i < 4; ++i) {
+    const VertexId v = tri_.vertex(t, i);
+    const double before = m_.star_min(v);
+    double w = 0, pred = 0;
+    const bool got = best_weight(v, before, w, pred);
+    if (got) opts.push_back({pred, w, v, before});
+  }
+  std::sort(opts.begin(), opts.end(), [](const Option& a, const Option& b) {
+    return a.predicted > b.predicted || (a.predicted == b.predicted && a.v < b.v);
+  });
+  for (const Option& o : opts)
+    if (m_.try_move(o.v, tri_.point(o.v), o.weight, o.before)) return true;
+  return false;
+}
+
+}  // namespace
+
+OptimizerReport exude(Mover& m, const ExuderOptions& o, const ProgressCallback& progress) {
+  check_options(o);
+  RunClock clock(o.time_limit);
+  OptimizerReport rep;
+  rep.name = "exude";
+  rep.min_dihedral_before = m.mesh_min();
+  const double bound = o.sliver_bound > 0 ? o.sliver_bound : kAutoBound;
+  const auto& tri = m.tri();
+  Exuder E(m);
+  std::priority_queue<Sliver, std::vector<Sliver>, std::greater<>> queue;
+  tri.for_each_finite_tet([&](TetId t) {
+    if (!m.in_mesh(t)) return;
+    const double a = m.angle(t);
+    if (a < bound) queue.push({a, t, m.complex().version(t)});
+  });
+  rep.iterations = 1;
+  rep.stop = OptimizeStop::bound_reached;
+  bool stopped = false;
+  bool failures = false;
+  while (!queue.empty()) {
+    if (clock.tick(progress, "exude", tri.number_of_vertices(), rep.stop)) {
+      stopped = true;
+      break;
+    }
+    const Sliver s = queue.top();
+    queue.pop();
+    if (!tri.is_tet(s.t) || m.complex().version(s.t) != s.version) continue;
+    if (E.improve(s.t)) {
+      ++rep.moves;
+      for (TetId c : m.last_created())
+        if (!tri.is_infinite(c) && m.in_mesh(c)) {
+          const double a = m.angle(c);
+          if (a < bound) queue.push({a, c, m.complex().version(c)});
+        }
+    } else {
+      failures = true;
+    }
+  }
+  rep.min_dihedral_after = m.mesh_min();
+  if (!stopped && failures) rep.stop = OptimizeStop::cannot_improve;
+  if (!stopped && o.sliver_bound > 0 && rep.min_dihedral_after >= o.sliver_bound)
+    rep.stop = OptimizeStop::bound_reached;
+  rep.seconds = clock.seconds();
+  return rep;
+}
+
+}  // namespace tessa::optimize

@@ -1,0 +1,230 @@
+// Moves on the mesh complex with update and undo (see mover.hpp).
+#include "optimize/mover.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "geometry/constructions.hpp"
+#include "tessa/error.hpp"
+
+namespace tessa::optimize {
+
+using triangulation::kFacet;
+using triangulation::kGhost;
+using triangulation::kNoVertex;
+
+double fast_min_dihedral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // Outward area normals of the faces opposite a, b, c, d; the dihedral angle
+  // at the edge two faces share is pi minus the angle of their normals.
+  const Vec3 ab = b - a, ac = c - a, ad = d - a, bc = c - b, bd = d - b;
+  Vec3 n[4] = {cross(bd, bc), cross(ac, ad), cross(ad, ab), cross(ab, ac)};
+  double len[4];
+  for (int i = 0; i < 4; ++i) {
+    len[i] = norm(n[i]);
+    if (!(len[i] > 0)) return 0;
+  }
+  double best = -1;  // largest cosine of an interior angle = smallest angle
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) best = std::max(best, -dot(n[i], n[j]) / (len[i] * len[j]));
+  return std::acos(std::clamp(best, -1.0, 1.0)) * (180.0 / std::numbers::pi);
+}
+
+Mover::Mover(mesher::Refiner& refiner)
+    : r_(refiner), tri_(refiner.mutable_triangulation()), domain_(refiner.domain()) {
+  r_.set_queueing(false);
+}
+
+double Mover::compute_angle(TetId t, uint32_t version) const {
+  const VertexId* q = tri_.vertices(t);
+  const double a =
+      fast_min_dihedral(tri_.point(q[0]), tri_.point(q[1]), tri_.point(q[2]), tri_.point(q[3]));
+  if (cache_version_.size() <= t) {
+    const size_t n = std::max(tri_.tet_capacity(), size_t(t) + 1);
+    cache_version_.resize(n, 0);
+    cache_angle_.resize(n, 0);
+  }
+  cache_version_[t] = version;
+  cache_angle_[t] = a;
+  return a;
+}
+
+const std::vector<TetId>& Mover::star(VertexId v) const {
+  if (star_of_ != v) {
+    star_.clear();
+    tri_.incident_tets(v, star_);
+    star_of_ = v;
+  }
+  return star_;
+}
+
+double Mover::star_min(VertexId v) const {
+  double m = 180;
+  for (TetId t : star(v))
+    if (in_mesh(t)) m = std::min(m, angle(t));
+  return m;
+}
+
+double Mover::star_min_at(VertexId v, const Vec3& p, double beat) const {
+  double m = 180;
+  for (TetId t : star(v)) {
+    if (!in_mesh(t)) continue;
+    Vec3 q[4];
+    for (int i = 0; i < 4; ++i) {
+      const VertexId u = tri_.vertex(t, i);
+      q[i] = u == v ? p : tri_.point(u);
+    }
+    // An inverted tetrahedron is worse than any: the prediction says no.
+    if (dot(q[1] - q[0], cross(q[2] - q[0], q[3] - q[0])) <= 0) return 0;
+    const double a = fast_min_dihedral(q[0], q[1], q[2], q[3]);
+    if (a >= m) continue;
+    // A bad tetrahedron whose corners are all on the boundary may leave the
+    // mesh with the move (its circumcentre crosses the surface): ask the
+    // oracle where its new centre is.
+    if (boundary_only(t)) {
+      const VertexId* u = tri_.vertices(t);
+      const auto z =
+          geometry::weighted_circumcenter(q[0], tri_.weight(u[0]), q[1], tri_.weight(u[1]), q[2],
+                                          tri_.weight(u[2]), q[3], tri_.weight(u[3]), 0x1p-24);
+      if (z && domain_.subdomain(*z) <= 0) continue;
+    }
+    m = a;
+    if (m <= beat) return m;
+  }
+  return m;
+}
+
+bool Mover::boundary_only(TetId t) const {
+  for (int i = 0; i < 4; ++i)
+    if (r_.vertex_dimension(tri_.vertex(t, i)) > 2) return false;
+  return true;
+}
+
+double Mover::shortest_edge(VertexId v) const {
+  double best = INFINITY;
+  for (TetId t : star(v))
+    for (int i = 0; i < 4; ++i) {
+      const VertexId u = tri_.vertex(t, i);
+      if (u != v && u != kGhost)
+        best = std::min(best, squared_distance(tri_.point(u), tri_.point(v)));
+    }
+  return std::sqrt(best);
+}
+
+double Mover::mesh_min() const {
+  double m = 180;
+  tri_.for_each_finite_tet([&](TetId t) {
+    if (in_mesh(t)) m = std::min(m, angle(t));
+  });
+  return m;
+}
+
+std::optional<Vec3> Mover::normal(VertexId v) const {
+  const int patch = r_.vertex_index(v);
+  Vec3 sum{0, 0, 0};
+  bool any = false;
+  for (int pass = 0; pass < 2 && !any; ++pass) {
+    for (TetId t : star(v)) {
+      if (!r_.complex_mask(t)) continue;
+      const int lt = std::max(r_.label(t), 0);
+      for (int f = 0; f < 4; ++f) {
+        if (!r_.in_complex(t, f) || tri_.vertex(t, f) == v) continue;  // facet must contain v
+        if (pass == 0 && r_.facet(t, f).patch != patch) continue;
+        const int ln = std::max(r_.label(tri_.neighbor(t, f)), 0);
+        if (lt <= ln) continue;  // each facet once, from its larger-label side
+        // kFacet order puts vertex f on the positive side: the right-hand
+        // normal of (k0, k1, k2) points into t; we want it pointing out of t.
+        const Vec3& a = tri_.point(tri_.vertex(t, kFacet[f][0]));
+        const Vec3& b = tri_.point(tri_.vertex(t, kFacet[f][1]));
+        const Vec3& c = tri_.point(tri_.vertex(t, kFacet[f][2]));
+        sum = sum - cross(b - a, c - a);
+        any = true;
+      }
+    }
+  }
+  const double len = norm(sum);
+  if (!any || !(len > 0)) return std::nullopt;
+  return sum * (1.0 / len);
+}
+
+std::optional<Vec3> Mover::project(VertexId v, const Vec3& p, const Vec3& n, double reach) const {
+  const auto s = domain_.intersect(p - reach * n, p + reach * n);
+  if (!s) return std::nullopt;
+  if (on_surface(v) && s->patch != r_.vertex_index(v)) return std::nullopt;
+  return s->point;
+}
+
+void Mover::apply(VertexId v, const Vec3& p, double w) {
+  const auto status = tri_.move(v, p, w);
+  star_of_ = kNoVertex;
+  if (status != triangulation::InsertStatus::inserted)
+    throw InternalError("optimizer: vertex " + std::to_string(v) +
+                        " left the triangulation when moved (hidden or duplicate)");
+  r_.update_after_move();
+}
+
+double Mover::created_min() const {
+  double m = 180;
+  for (TetId t : tri_.last_created_tets())
+    if (!tri_.is_infinite(t) && in_mesh(t)) m = std::min(m, angle(t));
+  return m;
+}
+
+// The complex stays a surface mesh of the domain's surfaces: its facets only
+// join surface vertices, and no surface vertex around the change lost all its
+// facets.
+bool Mover::region_sound(VertexId v) const {
+  const auto created = tri_.last_created_tets();
+  scratch_.clear();
+  for (TetId t : created) {
+    const uint8_t mask = r_.complex_mask(t);
+    for (int i = 0; i < 4; ++i) {
+      const VertexId u = tri_.vertex(t, i);
+      if (u == kGhost) continue;
+      if (mask & ~(1u << i) & 0xf)  // a facet of the complex through u
+        if (r_.vertex_dimension(u) > 2) return false;
+      if (r_.vertex_dimension(u) <= 2) scratch_.push_back(u);
+    }
+  }
+  std::sort(scratch_.begin(), scratch_.end());
+  scratch_.erase(std::unique(scratch_.begin(), scratch_.end()), scratch_.end());
+  for (VertexId u : scratch_) {
+    bool has = false;
+    for (TetId t : created) {
+      const int i = tri_.index_of(t, u);
+      if (i >= 0 && (r_.complex_mask(t) & ~(1u << i) & 0xf)) {
+        has = true;
+        break;
+      }
+    }
+    if (has) continue;
+    for (TetId t : star(u)) {
+      const int i = tri_.index_of(t, u);
+      if (r_.complex_mask(t) & ~(1u << i) & 0xf) {
+        has = true;
+        break;
+      }
+    }
+    if (!has) return false;
+  }
+  (void)v;
+  return true;
+}
+
+bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool allow_equal,
+                     double* created_min_out) {
+  ++attempts_;
+  if (r_.vertex_dimension(v) == 3 && domain_.subdomain(p) != r_.vertex_index(v)) return false;
+  const Vec3 old_p = tri_.point(v);
+  const double old_w = tri_.weight(v);
+  apply(v, p, w);
+  const double m = created_min();
+  if (created_min_out) *created_min_out = m;
+  const bool good = allow_equal ? m >= must_beat : m > must_beat;
+  if (good && region_sound(v)) return true;
+  ++undone_;
+  apply(v, old_p, old_w);
+  return false;
+}
+
+}  // namespace tessa::optimize

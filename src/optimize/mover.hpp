@@ -1,0 +1,95 @@
+// Vertex moves and weight changes on the mesh complex, for the optimizers
+// (optimize layer): every move is followed by the update of the complex
+// (labels of the new cells, facets of the restricted surface) and kept only if
+// the complex stays sound and the quality around the vertex is good enough;
+// otherwise it is undone, which restores the same triangulation and complex
+// (the regular triangulation is unique, the oracle deterministic).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "mesher/refiner.hpp"
+#include "tessa/domain.hpp"
+
+namespace tessa::optimize {
+
+using triangulation::TetId;
+using triangulation::VertexId;
+
+// Smallest dihedral angle of a tetrahedron in degrees, from the face normals
+// (fast; the quality report uses the careful quality.hpp version).
+double fast_min_dihedral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+class Mover {
+ public:
+  explicit Mover(mesher::Refiner& refiner);
+
+  const triangulation::Triangulation& tri() const { return tri_; }
+  const mesher::Refiner& complex() const { return r_; }
+  const Domain& domain() const { return domain_; }
+
+  bool in_mesh(TetId t) const { return r_.label(t) > 0; }
+  // fast_min_dihedral of a finite tetrahedron, cached per slot and version
+  // (the scans over all tetrahedra are the optimizers' most frequent call).
+  double angle(TetId t) const {
+    const uint32_t ver = r_.version(t) + 1;
+    if (t < cache_version_.size() && cache_version_[t] == ver) return cache_angle_[t];
+    return compute_angle(t, ver);
+  }
+  // Smallest angle over the tetrahedra of the mesh around v (180 if none),
+  // with v placed at p (the star's combinatorics kept: a prediction).
+  double star_min(VertexId v) const;
+  // Stops early (returning a value <= beat) once it is known to be <= beat.
+  double star_min_at(VertexId v, const Vec3& p, double beat = -1) const;
+  // The tetrahedra around v (finite and infinite), cached until the next move.
+  const std::vector<TetId>& star(VertexId v) const;
+  double shortest_edge(VertexId v) const;
+  // Smallest angle over all tetrahedra of the mesh.
+  double mesh_min() const;
+
+  // Whether v may move at all (corners and curve vertices do not), and
+  // whether it moves on a surface.
+  bool movable(VertexId v) const { return r_.vertex_dimension(v) >= 2; }
+  bool on_surface(VertexId v) const { return r_.vertex_dimension(v) == 2; }
+  // Unit normal of the surface at surface vertex v (from its facets of the
+  // complex on its own patch), or nullopt when it has none.
+  std::optional<Vec3> normal(VertexId v) const;
+  // p brought back onto v's surface patch along the normal n, searching
+  // within `reach`; nullopt when the oracle finds no crossing of v's patch.
+  std::optional<Vec3> project(VertexId v, const Vec3& p, const Vec3& n, double reach) const;
+
+  // Moves v to (p, w). Kept when: every facet of the complex in the changed
+  // region has its vertices on surfaces, every surface vertex there keeps a
+  // facet of the complex, a volume vertex stays in its subdomain, and the
+  // smallest angle of the mesh tetrahedra the move created is > must_beat
+  // (>= when `allow_equal`). Otherwise undone. Returns whether it was kept;
+  // *created_min receives the smallest angle of the created tetrahedra.
+  bool try_move(VertexId v, const Vec3& p, double w, double must_beat, bool allow_equal = false,
+                double* created_min = nullptr);
+
+  // Tetrahedra the last kept move created (alive now).
+  std::span<const TetId> last_created() const { return tri_.last_created_tets(); }
+
+  size_t attempts() const { return attempts_; }
+  size_t undone() const { return undone_; }
+
+ private:
+  double compute_angle(TetId t, uint32_t version) const;
+  bool region_sound(VertexId v) const;
+  bool boundary_only(TetId t) const;  // all four corners on surfaces
+  double created_min() const;
+  void apply(VertexId v, const Vec3& p, double w);
+
+  mesher::Refiner& r_;
+  triangulation::Triangulation& tri_;
+  const Domain& domain_;
+  mutable std::vector<TetId> star_;
+  mutable VertexId star_of_ = triangulation::kNoVertex;
+  mutable std::vector<TetId> scratch_;
+  mutable std::vector<uint32_t> cache_version_;  // version + 1 of the cached angle; 0: none
+  mutable std::vector<double> cache_angle_;
+  size_t attempts_ = 0, undone_ = 0;
+};
+
+}  // namespace tessa::optimize

@@ -1,0 +1,272 @@
+// The sliver perturber: moves a vertex of each sliver, worst first, to raise
+// the smallest dihedral angle around it (in the spirit of Tournois, Srinivasan
+// and Alliez, "Perturbing slivers in 3D Delaunay meshes", 2008). For each
+// vertex of a sliver the candidates are steps along the gradient of the
+// worst angle around the vertex and a few random steps, all relative to the
+// vertex's shortest edge; surface vertices step in their tangent plane and
+// are projected back on their surface. The candidates are ranked by the
+// predicted angles (the star's combinatorics kept) and the best ones are
+// tried for real: a move is kept only if the tetrahedra it creates are all
+// better than the worst angle around the vertex before (mover.hpp).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <queue>
+
+#include "optimize/optimizers.hpp"
+#include "optimize/run_clock.hpp"
+#include "tessa/error.hpp"
+
+namespace tessa::optimize {
+
+namespace {
+
+constexpr double kAutoStep = 1.0;  // degrees the automatic bound rises by per pass
+constexpr double kAutoMax = 40.0;  // the automatic bound stops here
+constexpr int kMaxPasses = 8;      // passes at one bound
+
+struct Sliver {
+  double angle;
+  TetId t;
+  uint32_t version;
+  bool operator>(const Sliver& o) const { return angle > o.angle || (angle == o.angle && t > o.t); }
+};
+
+class Perturber {
+ public:
+  Perturber(Mover& m, uint64_t seed) : m_(m), rng_(seed * 0x9E3779B97F4A7C15ull + 1) {}
+
+  // Tries to raise the smallest angle of t by moving one of its vertices.
+  bool improve(TetId t);
+
+ private:
+  struct Candidate {
+    double predicted;
+    VertexId v;
+    Vec3 p;
+  };
+  void candidates_for(VertexId v, bool random, double before, std::vector<Candidate>& out);
+  double uniform() {  // splitmix64 -> [0, 1)
+    uint64_t z = (rng_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return double(z >> 11) * 0x1p-53;
+  }
+  Vec3 random_unit() {
+    while (true) {
+      const Vec3 d{2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1};
+      const double n2 = squared_norm(d);
+      if (n2 > 1e-4 && n2 <= 1) return d * (1 / std::sqrt(n2));
+    }
+  }
+
+  Mover& m_;
+  uint64_t rng_;
+  std::vector<Candidate> cands_;
+};
+
+// Gradient (numerical, central differences) of the smallest angle of the
+// worst mesh tetrahedron around v, with respect to v's position.
+Vec3 worst_angle_gradient(const Mover& m, VertexId v, double h) {
+  const auto& tri = m.tri();
+  TetId worst = triangulation::kNoTet;
+  double wa = 1e300;
+  for (TetId t : m.star(v))
+    if (m.in_mesh(t)) {
+      const double a = m.angle(t);
+      if (a < wa) wa = a, worst = t;
+    }
+  if (worst == triangulation::kNoTet) return {0, 0, 0};
+  Vec3 q[4];
+  int iv = 0;
+  for (int i = 0; i < 4; ++i) {
+    q[i] = tri.point(tri.vertex(worst, i));
+    if (tri.vertex(worst, i) == v) iv = i;
+  }
+  const Vec3 p = q[iv];
+  double g[3];
+  for (int k = 0; k < 3; ++k) {
+    Vec3 d{0, 0, 0};
+    (k == 0 ? d.x : k == 1 ? d.y : d.z) = h;
+    q[iv] = p + d;
+    const double up = fast_min_dihedral(q[0], q[1], q[2], q[3]);
+    q[iv] = p - d;
+    const double down = fast_min_dihedral(q[0], q[1], q[2], q[3]);
+    g[k] = (up - down) / (2 * h);
+  }
+  return {g[0], g[1], g[2]};
+}
+
+void Perturber::candidates_for(VertexId v, bool random, double before,
+                               std::vector<Candidate>& out) {
+  if (!m_.movable(v)) return;
+  const double L = m_.shortest_edge(v);
+  if (!(L > 0) || !std::isfinite(L)) return;
+  const Vec3 p = m_.tri().point(v);
+  std::optional<Vec3> n;
+  if (m_.on_surface(v)) {
+    n = m_.normal(v);
+    if (!n) return;
+  }
+  auto tangent = [&](Vec3 d) { return n ? d - dot(d, *n) * *n : d; };
+  // Predicted in the tangent plane (the projection moves the point by the
+  // curvature times the step squared); projected when tried.
+  auto consider = [&](const Vec3& q) {
+    const double predicted = m_.star_min_at(v, q, before);
+    if (predicted > before) out.push_back({predicted, v, q});
+  };
+  if (!random) {
+    Vec3 g = tangent(worst_angle_gradient(m_, v, 1e-3 * L));
+    const double gn = norm(g);
+    if (!(gn > 0)) return;
+    g = g * (1 / gn);
+    for (double s : {0.02, 0.05, 0.1, 0.2, 0.35}) consider(p + (s * L) * g);
+    return;
+  }
+  for (int k = 0; k < 8; ++k) {
+    Vec3 d = tangent(random_unit());
+    const double dn = norm(d);
+    if (!(dn > 1e-3)) continue;
+    consider(p + ((0.05 + 0.3 * uniform()) * L / dn) * d);
+  }
+}
+
+// Gradient steps first (cheap, usually enough), random steps when none of
+// them works; the best few predictions of each kind are tried for real.
+bool Perturber::improve(TetId t) {
+  VertexId vs[4];
+  double before[4];
+  for (int i = 0; i < 4; ++i) {
+    vs[i] = m_.tri().vertex(t, i);
+    before[i] = m_.star_min(vs[i]);
+  }
+  for (bool random : {false, true}) {
+    cands_.clear();
+    for (int i = 0; i < 4; ++i) candidates_for(vs[i], random, before[i], cands_);
+    std::sort(cands_.begin(), cands_.end(), [](const Candidate& a, const Candidate& b) {
+      return a.predicted > b.predicted || (a.predicted == b.predicted && a.v < b.v);
+    });
+    int tries = 0;
+    for (const Candidate& c : cands_) {
+      if (++tries > 3) break;
+      int i = 0;
+      while (vs[i] != c.v) ++i;
+      Vec3 q = c.p;
+      if (m_.on_surface(c.v)) {
+        const auto n = m_.normal(c.v);
+        if (!n) continue;
+        const auto s = m_.project(c.v, q, *n, 0.5 * m_.shortest_edge(c.v));
+        if (!s) continue;
+        q = *s;
+      }
+      if (m_.try_move(c.v, q, m_.tri().weight(c.v), before[i])) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
+                        const ProgressCallback& progress) {
+  check_options(o);
+  RunClock clock(o.time_limit);
+  OptimizerReport rep;
+  rep.name = "perturb";
+  rep.min_dihedral_before = m.mesh_min();
+  Perturber P(m, seed);
+  const bool automatic = o.sliver_bound == 0;
+  double bound = automatic ? std::floor(rep.min_dihedral_before) + kAutoStep : o.sliver_bound;
+  const auto& tri = m.tri();
+  // A tetrahedron that could not be improved is tried again only once one of
+  // its vertices has seen a change (a kept move around it): per slot the
+  // version and the move count at the failure, per vertex the move count of
+  // its last change.
+  struct Failure {
+    uint32_t version = UINT32_MAX;
+    size_t at = 0;
+  };
+  std::vector<Failure> failed;
+  std::vector<size_t> changed(tri.vertex_capacity(), 0);
+  size_t kept_total = 0;
+  auto may_retry = [&](TetId t, uint32_t version) {
+    if (failed.size() <= t || failed[t].version != version) return true;
+    for (int i = 0; i < 4; ++i)
+      if (changed[tri.vertex(t, i)] > failed[t].at) return true;
+    return false;
+  };
+  rep.stop = OptimizeStop::cannot_improve;
+  // Passes over the tetrahedra below the bound, worst first; a pass that kept
+  // moves is followed by another at the same bound (what failed may succeed
+  // now that its neighbours changed), up to kMaxPasses.
+  int passes_at_bound = 0;
+  size_t kept_at_bound = 0;
+  for (;;) {
+    ++rep.iterations;
+    ++passes_at_bound;
+    std::priority_queue<Sliver, std::vector<Sliver>, std::greater<>> queue;
+    tri.for_each_finite_tet([&](TetId t) {
+      if (!m.in_mesh(t)) return;
+      const double a = m.angle(t);
+      if (a < bound) queue.push({a, t, m.complex().version(t)});
+    });
+    if (queue.empty()) {
+      if (!automatic || bound >= kAutoMax) {
+        rep.stop = OptimizeStop::bound_reached;
+        break;
+      }
+      bound += kAutoStep;
+      passes_at_bound = 0;
+      kept_at_bound = 0;
+      continue;
+    }
+    size_t kept = 0;
+    bool stopped = false;
+    while (!queue.empty()) {
+      if (clock.tick(progress, "perturb", tri.number_of_vertices(), rep.stop)) {
+        stopped = true;
+        break;
+      }
+      const Sliver s = queue.top();
+      queue.pop();
+      if (!tri.is_tet(s.t) || m.complex().version(s.t) != s.version) continue;
+      if (!may_retry(s.t, s.version)) continue;
+      if (P.improve(s.t)) {
+        ++kept;
+        ++kept_total;
+        for (TetId c : m.last_created()) {
+          for (int i = 0; i < 4; ++i)
+            if (tri.vertex(c, i) < changed.size()) changed[tri.vertex(c, i)] = kept_total;
+          if (!tri.is_infinite(c) && m.in_mesh(c)) {
+            const double a = m.angle(c);
+            if (a < bound) queue.push({a, c, m.complex().version(c)});
+          }
+        }
+      } else {
+        if (failed.size() <= s.t) failed.resize(tri.tet_capacity());
+        failed[s.t] = {s.version, kept_total};
+      }
+    }
+    rep.moves += kept;
+    kept_at_bound += kept;
+    if (stopped) break;
+    if (kept > 0 && passes_at_bound < kMaxPasses) continue;
+    // Slivers are left below the bound that no move improves: a fixed bound
+    // ends here; the automatic one rises while passes still improved
+    // something.
+    if (automatic && kept_at_bound > 0 && bound < kAutoMax) {
+      bound += kAutoStep;
+      passes_at_bound = 0;
+      kept_at_bound = 0;
+      continue;
+    }
+    rep.stop = m.mesh_min() >= bound ? OptimizeStop::bound_reached : OptimizeStop::cannot_improve;
+    break;
+  }
+  rep.min_dihedral_after = m.mesh_min();
+  rep.seconds = clock.seconds();
+  return rep;
+}
+
+}  // namespace tessa::optimize

@@ -1,0 +1,185 @@
+// The global smoothers. Both move every free vertex, iteration after
+// iteration, towards a target computed from the mesh as it was at the start
+// of the iteration:
+// - ODT (optimal Delaunay triangulation; Chen & Xu 2004, Alliez, Cohen-
+//   Steiner, Yvinec and Desbrun, "Variational tetrahedral meshing", 2005):
+//   the volume-weighted mean of the circumcentres of the vertex's mesh
+//   tetrahedra, which minimizes the interpolation error of x^2 over the
+//   Delaunay cells;
+// - Lloyd (centroidal Voronoi tessellation; Du, Faber and Gunzburger 1999):
+//   the centroid of the vertex's Voronoi cell clipped to the domain (each
+//   Voronoi face is cut where its edges cross the surface, at the surface
+//   centres of the complex's facets), which minimizes the same error over the
+//   Voronoi cells.
+// Surface vertices move in their tangent plane and are projected back on
+// their surface. A move is kept when no tetrahedron it creates is worse than
+// the worst angle of the mesh before the smoother started (so the minimum
+// never gets worse); a refused move is tried once more at half the length.
+#include <algorithm>
+#include <cmath>
+
+#include "optimize/optimizers.hpp"
+#include "optimize/run_clock.hpp"
+
+namespace tessa::optimize {
+
+namespace {
+
+constexpr int kDefaultMaxIterations = 1000;
+
+Vec3 odt_target(const Mover& m, VertexId v, bool& ok) {
+  const auto& tri = m.tri();
+  Vec3 sum{0, 0, 0};
+  double volume = 0;
+  for (TetId t : m.star(v)) {
+    if (!m.in_mesh(t)) continue;
+    const VertexId* q = tri.vertices(t);
+    const double vol =
+        dot(tri.point(q[1]) - tri.point(q[0]),
+            cross(tri.point(q[2]) - tri.point(q[0]), tri.point(q[3]) - tri.point(q[0])));
+    sum = sum + vol * m.complex().label_point(t);
+    volume += vol;
+  }
+  ok = volume > 0;
+  return ok ? sum * (1 / volume) : tri.point(v);
+}
+
+Vec3 lloyd_target(const Mover& m, VertexId v, bool& ok, std::vector<TetId>& ring,
+                  std::vector<Vec3>& poly, std::vector<VertexId>& seen) {
+  const auto& tri = m.tri();
+  const Vec3 p = tri.point(v);
+  Vec3 sum{0, 0, 0};
+  double volume = 0;
+  seen.clear();
+  const std::vector<TetId> star = m.star(v);  // copy: tets_around_edge does not touch it
+  for (TetId t : star) {
+    const int iv = tri.index_of(t, v);
+    for (int j = 0; j < 4; ++j) {
+      const VertexId u = tri.vertex(t, j);
+      if (j == iv || u == triangulation::kGhost) continue;
+      if (std::find(seen.begin(), seen.end(), u) != seen.end()) continue;
+      seen.push_back(u);
+      ring.clear();
+      tri.tets_around_edge(t, iv, j, ring);
+      // The Voronoi face of edge (v, u): circumcentres around the edge,
+      // clipped to the domain at the complex's facets.
+      poly.clear();
+      const size_t k = ring.size();
+      for (size_t i = 0; i < k; ++i) {
+        const TetId a = ring[i], b = ring[(i + 1) % k];
+        const bool ina = m.in_mesh(a), inb = m.in_mesh(b);
+        if (ina) poly.push_back(m.complex().label_point(a));
+        if (ina != inb) {
+          int f = 0;
+          while (tri.neighbor(a, f) != b) ++f;
+          if (m.complex().in_complex(a, f)) poly.push_back(m.complex().facet(a, f).center);
+        }
+      }
+      for (size_t i = 1; i + 1 < poly.size(); ++i) {
+        const double vol = std::fabs(dot(poly[0] - p, cross(poly[i] - p, poly[i + 1] - p)));
+        sum = sum + (vol / 4) * (p + poly[0] + poly[i] + poly[i + 1]);
+        volume += vol;
+      }
+    }
+  }
+  ok = volume > 0;
+  return ok ? sum * (1 / volume) : p;
+}
+
+}  // namespace
+
+OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
+                       const ProgressCallback& progress) {
+  const char* name = kind == Smoother::odt ? "odt" : "lloyd";
+  check_options(o, name);
+  RunClock clock(o.time_limit);
+  OptimizerReport rep;
+  rep.name = name;
+  const auto& tri = m.tri();
+  rep.min_dihedral_before = m.mesh_min();
+  const double floor = rep.min_dihedral_before;
+  const int max_iterations = o.max_iteration_number > 0 ? o.max_iteration_number
+                             : o.time_limit > 0         ? INT32_MAX
+                                                        : kDefaultMaxIterations;
+  // Vertices of the mesh that may move.
+  std::vector<uint8_t> active(tri.vertex_capacity(), 0);
+  tri.for_each_finite_tet([&](TetId t) {
+    if (!m.in_mesh(t)) return;
+    for (int i = 0; i < 4; ++i)
+      if (m.movable(tri.vertex(t, i))) active[tri.vertex(t, i)] = 1;
+  });
+  std::vector<std::pair<VertexId, Vec3>> moves;
+  std::vector<TetId> ring;
+  std::vector<Vec3> poly;
+  std::vector<VertexId> seen, around;
+  rep.stop = OptimizeStop::iteration_limit;
+  bool stopped = false;
+  for (int it = 0; it < max_iterations && !stopped; ++it) {
+    if (clock.tick(progress, name, tri.number_of_vertices(), rep.stop, true)) break;
+    ++rep.iterations;
+    // Targets, all from the mesh as it is now.
+    moves.clear();
+    double largest = 0;
+    for (VertexId v = 0; v < active.size(); ++v) {
+      if (!active[v] || !tri.is_active(v)) continue;
+      bool ok = false;
+      const Vec3 target =
+          kind == Smoother::odt ? odt_target(m, v, ok) : lloyd_target(m, v, ok, ring, poly, seen);
+      if (!ok) continue;
+      const double L = m.shortest_edge(v);
+      Vec3 d = target - tri.point(v);
+      if (m.on_surface(v)) {
+        const auto n = m.normal(v);
+        if (!n) continue;
+        d = d - dot(d, *n) * *n;
+      }
+      const double ratio = norm(d) / L;
+      largest = std::max(largest, ratio);
+      if (ratio < o.freeze_bound) {
+        active[v] = 0;  // frozen until a neighbour moves
+        continue;
+      }
+      moves.push_back({v, tri.point(v) + d});
+    }
+    if (largest < o.convergence) {
+      rep.stop = OptimizeStop::converged;
+      break;
+    }
+    std::fill(active.begin(), active.end(), 0);
+    for (const auto& [v, target] : moves) {
+      if (clock.tick(progress, name, tri.number_of_vertices(), rep.stop)) {
+        stopped = true;
+        break;
+      }
+      const Vec3 p = tri.point(v);
+      bool kept = false;
+      for (double f : {1.0, 0.5}) {
+        Vec3 q = p + f * (target - p);
+        if (m.on_surface(v)) {
+          const auto n = m.normal(v);
+          if (!n) break;
+          const auto s = m.project(v, q, *n, m.shortest_edge(v));
+          if (!s) continue;
+          q = *s;
+        }
+        if (m.try_move(v, q, tri.weight(v), floor, true)) {
+          kept = true;
+          break;
+        }
+      }
+      if (!kept) continue;
+      ++rep.moves;
+      active.resize(tri.vertex_capacity(), 0);
+      active[v] = 1;
+      around.clear();
+      tri.adjacent_vertices(v, around);
+      for (VertexId u : around)
+        if (u != triangulation::kGhost && m.movable(u)) active[u] = 1;
+    }
+  }
+  rep.min_dihedral_after = m.mesh_min();
+  rep.seconds = clock.seconds();
+  return rep;
+}
+
+}  // namespace tessa::optimize
