@@ -12,7 +12,8 @@ foreach(layer geometry triangulation domain mesher optimize io)
     target_compile_definitions(test_${layer} PRIVATE TESSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_libraries(test_${layer} PRIVATE tessa_internal GTest::gtest GTest::gtest_main
       ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60)
+    # Test names start with the layer ("io.ReadMedit.FreeFormatSyntax"): ctest -R io runs a layer.
+    gtest_discover_tests(test_${layer} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
 

@@ -26,14 +26,17 @@ void write_off(const std::string& path, const Mesh& mesh);
 
 // Reads a medit .mesh file (ASCII; as write_medit writes it, and the common
 // subset other tools write: Vertices, Triangles, Tetrahedra with references;
-// other sections are skipped). Tetrahedra keep their reference as subdomain
-// (a reference <= 0 becomes 1), triangles theirs as patch, and the triangle
-// sides are recovered from the tetrahedra on each side. A vertex of a
-// triangle gets dimension 2 and its reference as index, any other vertex
-// dimension 3; weights are 0 (medit has no place for them). Tetrahedra are
-// reoriented positively. Throws InputError naming the path and the line for
-// an unreadable file, a malformed or truncated section, an index out of
-// range or a non-finite coordinate.
+// the other well-known sections (Edges, Corners, Normals, ...) are skipped,
+// an unknown keyword is an error; docs/formats.md has the list). Tetrahedra
+// keep their reference as subdomain (a reference <= 0 becomes 1), triangles
+// theirs as patch, and the triangle sides are recovered from the tetrahedra
+// on each side. A vertex of a triangle gets dimension 2 and its reference as
+// index, any other vertex dimension 3 (and when its reference is 0, the
+// subdomain of a tetrahedron around it); weights are 0 (medit has no place
+// for them). Tetrahedra are reoriented positively. Throws InputError naming
+// the path and the line for an unreadable file, a malformed or truncated
+// section, an index out of range, a non-finite coordinate or a tetrahedron
+// with a repeated vertex.
 Mesh read_medit(const std::string& path);
 
 // Shape quality of the tetrahedra. Angle and ratio figures are NaN when the
@@ -56,9 +59,11 @@ QualityReport quality(const Mesh& mesh);
 // radius_edge_max, radius_edge_mean, share_dihedral_below_10,
 // dihedral_histogram, inverted_tetrahedra, flat_tetrahedra, volume,
 // stop_reason, protect_seconds, initialize_seconds, refine_seconds,
-// optimize_seconds, total_seconds, subdomains {"label": tetrahedra}, patches
-// {"label": triangles}. Non-finite numbers are written as null. No trailing
-// newline.
+// optimize_seconds, total_seconds, optimizers (one object per entry of
+// mesh.optimization, in order: name, stop, seconds, iterations, moves,
+// min_dihedral_before, min_dihedral_after), subdomains {"label":
+// tetrahedra}, patches {"label": triangles}. Non-finite numbers are written
+// as null. No trailing newline.
 std::string stats_json(const Mesh& mesh);
 
 }  // namespace tessa

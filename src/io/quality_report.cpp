@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "geometry/predicates.hpp"
 #include "io/output.hpp"
@@ -139,6 +142,29 @@ class JsonWriter {
     text_ += '}';
     return *this;
   }
+  // An array of one object per optimizer report, each on one line.
+  JsonWriter& reports(const char* key, const std::vector<OptimizerReport>& values) {
+    open(key);
+    text_ += '[';
+    for (size_t i = 0; i < values.size(); ++i) {
+      const OptimizerReport& r = values[i];
+      text_ += i == 0 ? "\n    {\"name\": " : ",\n    {\"name\": ";
+      append(r.name);
+      text_ += ", \"stop\": ";
+      append(to_string(r.stop));
+      text_ += ", \"seconds\": ";
+      append(r.seconds);
+      text_ += ", \"iterations\": " + std::to_string(r.iterations);
+      text_ += ", \"moves\": " + std::to_string(r.moves);
+      text_ += ", \"min_dihedral_before\": ";
+      append(r.min_dihedral_before);
+      text_ += ", \"min_dihedral_after\": ";
+      append(r.min_dihedral_after);
+      text_ += '}';
+    }
+    text_ += values.empty() ? "]" : "\n  ]";
+    return *this;
+  }
   std::string finish() { return std::move(text_) + "\n}"; }
 
  private:
@@ -154,6 +180,26 @@ class JsonWriter {
     }
     char buf[32];
     text_.append(buf, std::to_chars(buf, buf + sizeof buf, value).ptr);
+  }
+  // A JSON string: quotes, backslashes and control characters escaped.
+  void append(std::string_view value) {
+    text_ += '"';
+    for (const char c : value) {
+      if (c == '"' || c == '\\') {
+        (text_ += '\\') += c;
+      } else if (c == '\n') {
+        text_ += "\\n";
+      } else if (c == '\t') {
+        text_ += "\\t";
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", unsigned(c));
+        text_ += buf;
+      } else {
+        text_ += c;
+      }
+    }
+    text_ += '"';
   }
 
   std::string text_;
@@ -196,6 +242,7 @@ std::string stats_json(const Mesh& mesh) {
       .number("refine_seconds", mesh.times.refine)
       .number("optimize_seconds", mesh.times.optimize)
       .number("total_seconds", mesh.times.total)
+      .reports("optimizers", mesh.optimization)
       .label_counts("subdomains", subdomains)
       .label_counts("patches", patches)
       .finish();

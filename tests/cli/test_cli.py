@@ -1,12 +1,17 @@
 #!/usr/bin/python3
 """End-to-end tests of the `tessa` command: the issue's command line, every
-output format, bad input (one line on stderr, non-zero exit), and an
-independent check of the mesh with shared/tools/meshcheck.py when present.
+output format, bad input (one line on stderr, non-zero exit), the optimizer
+options of `tessa mesh` and `tessa optimize`, and an independent check of the
+mesh with shared/tools/meshcheck.py when present.
+
+The checks of the optimizers (the README's main job with default options,
+`tessa optimize` end to end) are listed in NEEDS_OPTIMIZERS.
 
 Usage: test_cli.py TESSA_BINARY   (run with Debian's /usr/bin/python3)
 """
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -15,6 +20,13 @@ TESSA = sys.argv[1]
 HERE = os.path.dirname(os.path.abspath(__file__))
 MESHCHECK = os.path.normpath(os.path.join(HERE, "..", "..", "..", "shared", "tools", "meshcheck.py"))
 failures = []
+
+# One report line per optimizer that ran, e.g.
+# tessa: perturb: stopped: bound_reached (1.23 s, 456 moves, min dihedral 3.1 -> 12.4 deg)
+REPORT = re.compile(r"^tessa: (odt|lloyd|perturb|exude): stopped: "
+                    r"(bound_reached|time_limit|converged|iteration_limit|cannot_improve|cancelled)"
+                    r" \(\d+\.\d\d s, (\d+ iterations, )?\d+ moves, "
+                    r"min dihedral -?\d+\.\d -> -?\d+\.\d deg\)$")
 
 
 def run(args, ok=True):
@@ -29,67 +41,312 @@ def check(cond, what):
         failures.append(what)
 
 
-with tempfile.TemporaryDirectory() as tmp:
+def check_one_error_line(args):
+    """Bad input: non-zero exit, one 'tessa: ...' line on stderr (warnings aside),
+    nothing on stdout."""
+    p = run(args, ok=False)
+    lines = [l for l in p.stderr.splitlines() if l.strip() and "warning" not in l]
+    check(p.returncode != 0, "%s: exit 0 on bad input" % " ".join(args))
+    check(len(lines) == 1 and lines[0].startswith("tessa: "),
+          "%s: want one 'tessa: ...' line, got %r" % (" ".join(args), p.stderr))
+    check(p.stdout == "", "%s: printed on stdout: %r" % (" ".join(args), p.stdout[:200]))
+    return p
+
+
+def json_stats(p, args):
+    try:
+        return json.loads(p.stdout)
+    except ValueError:
+        failures.append("%s: --stats did not print one JSON object: %r" % (" ".join(args),
+                                                                          p.stdout[:200]))
+        return {}
+
+
+def report_names(p, args):
+    """The optimizer names of the report lines on stderr; every such line well-formed."""
+    names = []
+    for line in p.stderr.splitlines():
+        m = re.match(r"^tessa: (odt|lloyd|perturb|exude): ", line)
+        if m:
+            check(REPORT.match(line), "%s: malformed report line %r" % (" ".join(args), line))
+            names.append(m.group(1))
+    return names
+
+
+def meshcheck_sphere(path, what, tetrahedra=None):
+    """meshcheck.py on a mesh of the unit sphere: valid, closed, on the sphere."""
+    if not os.path.exists(path):
+        failures.append("%s: no mesh written" % what)
+        return
+    if not os.path.exists(MESHCHECK):
+        return
+    c = subprocess.run(["/usr/bin/python3", MESHCHECK, path, "--sphere", "1"],
+                       capture_output=True, text=True)
+    try:
+        report = json.loads(c.stdout)
+    except ValueError:
+        failures.append("%s: meshcheck printed no JSON: %s %s" % (what, c.stdout, c.stderr))
+        return
+    check(c.returncode == 0 and report.get("valid"),
+          "%s: meshcheck: invalid mesh: %s" % (what, c.stdout))
+    check(report.get("boundary_closed_manifold"), "%s: meshcheck: boundary not closed" % what)
+    check(report.get("sphere_max_abs_error", 1) <= 2e-3,
+          "%s: surface vertices off the sphere" % what)
+    if tetrahedra is not None:
+        check(report.get("tetrahedra") == tetrahedra, "%s: counts differ from --stats" % what)
+
+
+def test_issue_command(tmp):
     out = os.path.join(tmp, "out.mesh")
     # The issue's command, at a coarser size to keep the test fast.
-    p = run(["mesh", "--shape", "sphere", "--facet-angle", "30", "--facet-size", "0.1",
-             "--cell-radius-edge-ratio", "2", "--cell-size", "0.1", "--no-perturb", "--no-exude",
-             "-o", out, "--stats"])
-    try:
-        stats = json.loads(p.stdout)
-    except ValueError:
-        stats = {}
-        failures.append("--stats did not print one JSON object: %r" % p.stdout[:200])
+    args = ["mesh", "--shape", "sphere", "--facet-angle", "30", "--facet-size", "0.1",
+            "--cell-radius-edge-ratio", "2", "--cell-size", "0.1", "--no-perturb", "--no-exude",
+            "-o", out, "--stats"]
+    p = run(args)
+    stats = json_stats(p, args)
     for key in ["vertices", "tetrahedra", "surface_triangles", "dihedral_min", "dihedral_max",
-                "refine_seconds", "optimize_seconds", "total_seconds"]:
+                "refine_seconds", "optimize_seconds", "total_seconds", "optimizers"]:
         check(key in stats, "--stats lacks %s" % key)
+    check(stats.get("optimizers") == [], "no optimizer ran, yet: %r" % stats.get("optimizers"))
     check(stats.get("vertices", 0) > 1000, "too few vertices: %s" % stats.get("vertices"))
     check(os.path.getsize(out) > 0, "no mesh written")
     check(p.stderr.count("\n") <= 2, "piped run should be quiet: %r" % p.stderr)
+    meshcheck_sphere(out, "issue command", stats.get("tetrahedra"))
 
-    if os.path.exists(MESHCHECK):
-        c = subprocess.run(["/usr/bin/python3", MESHCHECK, out, "--sphere", "1"],
-                           capture_output=True, text=True)
-        report = json.loads(c.stdout)
-        check(c.returncode == 0 and report["valid"], "meshcheck: invalid mesh: %s" % c.stdout)
-        check(report["boundary_closed_manifold"], "meshcheck: boundary not closed")
-        check(report["sphere_max_abs_error"] <= 2e-3, "surface vertices off the sphere")
-        check(report["tetrahedra"] == stats.get("tetrahedra"), "counts differ from --stats")
 
+def test_formats(tmp):
     # Every format, from the extension; expressions and sign vectors.
     for ext in ["mesh", "vtu", "msh", "off"]:
         f = os.path.join(tmp, "pair." + ext)
         run(["mesh", "--function", "(sqrt(x^2+y^2)-1)^2+z^2-0.16", "--function", "x^2+y^2+z^2-1",
              "--sign-vector", "+-", "--sign-vector", "-+", "--facet-size", "0.3",
-             "--cell-size", "0.3", "-o", f])
+             "--cell-size", "0.3", "--no-optimize", "-o", f])
         check(os.path.exists(f) and os.path.getsize(f) > 0, "no .%s written" % ext)
 
+
+def test_bound(tmp):
     # A bound stops the run and says so, still writing the mesh.
     p = run(["mesh", "--facet-size", "0.02", "--cell-size", "0.02", "--max-vertices", "300",
-             "-o", os.path.join(tmp, "b.mesh")])
+             "--no-optimize", "-o", os.path.join(tmp, "b.mesh")])
     check("max_vertices" in p.stderr, "no word about the bound: %r" % p.stderr)
 
-    # Bad input: one line on stderr, non-zero exit, nothing on stdout.
+
+def test_no_optimize(tmp):
+    # --no-optimize: no optimizer runs, no report line, the mesh is written.
+    out = os.path.join(tmp, "raw.mesh")
+    args = ["mesh", "--facet-size", "0.2", "--cell-size", "0.2", "--no-optimize", "-o", out]
+    p = run(args)
+    check(os.path.exists(out) and os.path.getsize(out) > 0, "--no-optimize: no mesh written")
+    check(report_names(p, args) == [], "--no-optimize printed reports: %r" % p.stderr)
+    check("not built yet" not in p.stderr, "the old note is still printed: %r" % p.stderr)
+    check(p.stdout.startswith("wrote " + out), "no summary: %r" % p.stdout)
+    meshcheck_sphere(out, "--no-optimize")
+
+
+def test_bad_input(tmp):
+    x = os.path.join(tmp, "x.mesh")
     bad = [
-        ["mesh", "--function", "x^2+", "-o", os.path.join(tmp, "x.mesh")],
-        ["mesh", "--function", "x^2+y^2+z^2+1", "-o", os.path.join(tmp, "x.mesh")],
-        ["mesh", "--facet-size", "-1", "-o", os.path.join(tmp, "x.mesh")],
+        ["mesh", "--function", "x^2+", "-o", x],
+        ["mesh", "--function", "x^2+y^2+z^2+1", "-o", x],
+        ["mesh", "--facet-size", "-1", "-o", x],
         ["mesh", "--shape", "nosuchshape"],
-        ["mesh", "-o", os.path.join(tmp, "x.unknown")],
-        ["mesh", "-o", "/nonexistent/dir/x.mesh"],
-        ["mesh", "--function", "sqrt(x)-1", "-o", os.path.join(tmp, "x.mesh")],
+        ["mesh", "-o", os.path.join(tmp, "x.unknown"), "--no-optimize"],
+        ["mesh", "-o", "/nonexistent/dir/x.mesh", "--no-optimize"],
+        ["mesh", "--function", "sqrt(x)-1", "-o", x],
         ["mesh", "--function", "x", "--function", "y", "--sign-vector", "+-+"],
         ["mesh", "--facet-angle", "70"],
+        ["mesh", "--no-such-option"],
+        [],
     ]
+    # The optimizer options, the same for both commands: a parameter of an
+    # optimizer that does not run, contradictory switches, values out of range,
+    # values that are not numbers.
+    optimizer_bad = [
+        ["--odt-time-limit", "5"],
+        ["--odt-max-iterations", "5"],
+        ["--odt-convergence", "0.1"],
+        ["--odt-freeze-bound", "0.1"],
+        ["--lloyd-time-limit", "5"],
+        ["--lloyd-max-iterations", "5"],
+        ["--lloyd-convergence", "0.1"],
+        ["--lloyd-freeze-bound", "0.1"],
+        ["--no-perturb", "--perturb-time-limit", "5"],
+        ["--no-perturb", "--perturb-sliver-bound", "10"],
+        ["--no-exude", "--exude-time-limit", "5"],
+        ["--no-exude", "--exude-sliver-bound", "10"],
+        ["--no-optimize", "--perturb-time-limit", "5"],
+        ["--no-optimize", "--exude-sliver-bound", "10"],
+        ["--no-optimize", "--odt"],
+        ["--no-optimize", "--perturb"],
+        ["--perturb", "--no-perturb"],
+        ["--exude", "--no-exude"],
+        ["--odt", "--odt-time-limit", "-1"],
+        ["--odt", "--odt-time-limit", "nan"],
+        ["--odt", "--odt-max-iterations", "-3"],
+        ["--odt", "--odt-max-iterations", "2.5"],
+        ["--odt", "--odt-convergence", "0"],
+        ["--odt", "--odt-convergence", "1"],
+        ["--odt", "--odt-freeze-bound", "-0.1"],
+        ["--odt", "--odt-freeze-bound", "1"],
+        ["--lloyd", "--lloyd-time-limit", "-2"],
+        ["--lloyd", "--lloyd-convergence", "1.5"],
+        ["--lloyd", "--lloyd-freeze-bound", "2"],
+        ["--lloyd", "--lloyd-max-iterations", "-1"],
+        ["--perturb-time-limit", "-1"],
+        ["--perturb-sliver-bound", "90"],
+        ["--perturb-sliver-bound", "-1"],
+        ["--exude-time-limit", "-0.5"],
+        ["--exude-sliver-bound", "120"],
+        ["--exude-time-limit", "abc"],
+    ]
+    for opts in optimizer_bad:
+        bad.append(["mesh", "-o", x] + opts)
+    # tessa optimize: a missing or malformed input, a bad domain, bad options
+    # (refused before the input is read: the input is fine).
+    good = os.path.join(tmp, "good.mesh")
+    run(["mesh", "--facet-size", "0.3", "--cell-size", "0.3", "--no-optimize", "-o", good])
+    malformed = os.path.join(tmp, "malformed.mesh")
+    with open(malformed, "w") as f:
+        f.write("MeshVersionFormatted 2\nDimension 3\nVertices\n3\n0 0 0 1\n1 0 0\n")
+    not_medit = os.path.join(tmp, "not_medit.mesh")
+    with open(not_medit, "w") as f:
+        f.write("solid cube\nendsolid\n")
+    bad_index = os.path.join(tmp, "bad_index.mesh")
+    with open(bad_index, "w") as f:
+        f.write("MeshVersionFormatted 2\nDimension 3\nVertices 1 0 0 0 1\n"
+                "Tetrahedra 1 1 1 1 2 1\nEnd\n")
+    y = os.path.join(tmp, "y.mesh")
+    bad += [
+        ["optimize", os.path.join(tmp, "missing.mesh"), "-o", y],
+        ["optimize", malformed, "-o", y],
+        ["optimize", not_medit, "-o", y],
+        ["optimize", bad_index, "-o", y],
+        ["optimize", tmp, "-o", y],
+        ["optimize", "-o", y],
+        ["optimize", good, "--shape", "nosuchshape", "-o", y],
+        ["optimize", good, "--function", "x^2+", "-o", y],
+    ]
+    for opts in optimizer_bad:
+        bad.append(["optimize", good, "-o", y] + opts)
     for args in bad:
+        p = check_one_error_line(args)
+        if args[:1] == ["optimize"]:
+            check(not os.path.exists(y), "%s: wrote the output" % " ".join(args))
+    # Exit status: 2 for a command line that does not parse, 1 for other errors.
+    for args, status in [(["mesh", "--no-such-option"], 2), (["optimize"], 2),
+                         (["mesh", "--odt-time-limit", "abc"], 2),
+                         (["mesh", "--odt-time-limit", "5"], 1),
+                         (["optimize", os.path.join(tmp, "missing.mesh")], 1)]:
         p = run(args, ok=False)
-        lines = [l for l in p.stderr.splitlines() if l.strip() and "warning" not in l]
-        check(p.returncode != 0, "%s: exit 0 on bad input" % " ".join(args))
-        check(len(lines) == 1 and lines[0].startswith("tessa: "),
-              "%s: want one 'tessa: ...' line, got %r" % (" ".join(args), p.stderr))
+        check(p.returncode == status, "%s: exit %d, want %d" % (" ".join(args), p.returncode, status))
+    # The messages say what is wrong.
+    for args, needle in [
+        (["mesh", "--odt-time-limit", "5"], "--odt-time-limit needs --odt"),
+        (["mesh", "--no-perturb", "--perturb-sliver-bound", "10"], "--no-perturb"),
+        (["mesh", "--no-optimize", "--exude-time-limit", "5"], "--no-optimize"),
+        (["mesh", "--odt", "--odt-convergence", "1"], "--odt-convergence must be in (0, 1)"),
+        (["mesh", "--exude-sliver-bound", "90"], "[0, 90)"),
+        (["optimize", malformed, "-o", y], malformed + "': line 6: "),
+        (["optimize", os.path.join(tmp, "missing.mesh")], "missing.mesh"),
+    ]:
+        p = run(args, ok=False)
+        check(needle in p.stderr, "%s: message lacks %r: %r" % (" ".join(args), needle, p.stderr))
+
+
+def test_help():
     # --help is there for a new user.
     p = run(["mesh", "--help"])
     check("--facet-size" in p.stdout and "Examples" in p.stdout, "mesh --help lacks options")
+    for opt in ["--no-optimize", "--odt-freeze-bound", "--lloyd-convergence",
+                "--perturb-sliver-bound", "--exude-time-limit"]:
+        check(opt in p.stdout, "mesh --help lacks %s" % opt)
+    p = run(["optimize", "--help"])
+    for opt in ["--shape", "--function", "--odt", "--odt-max-iterations", "--no-perturb",
+                "--exude-sliver-bound", "--no-optimize", "--seed", "--stats", "Examples"]:
+        check(opt in p.stdout, "optimize --help lacks %s" % opt)
+    p = run(["--help"])
+    check("optimize" in p.stdout, "tessa --help lacks the optimize command")
+
+
+# ---------------------------------------------------------------------------
+# The checks that need the optimizers (make_mesh's optimize stage and
+# tessa::optimize_mesh).
+
+
+def test_readme_main_job(tmp):
+    # The README's main job, default options: perturber and exuder run.
+    out = os.path.join(tmp, "sphere.mesh")
+    args = ["mesh", "--shape", "sphere", "-o", out]
+    p = run(args)
+    check(report_names(p, args) == ["perturb", "exude"],
+          "README job: want perturb and exude report lines: %r" % p.stderr)
+    check(p.stdout.startswith("wrote " + out), "README job: no summary: %r" % p.stdout)
+    meshcheck_sphere(out, "README job")
+
+
+def test_mesh_optimizers_stats(tmp):
+    out = os.path.join(tmp, "odt.mesh")
+    args = ["mesh", "--facet-size", "0.2", "--cell-size", "0.2", "--odt",
+            "--odt-max-iterations", "5", "--perturb-time-limit", "30", "--exude-sliver-bound", "5",
+            "-o", out, "--stats"]
+    p = run(args)
+    stats = json_stats(p, args)
+    names = [r.get("name") for r in stats.get("optimizers", [])]
+    check(names == ["odt", "perturb", "exude"], "mesh --odt: optimizers %r" % names)
+    check(report_names(p, args) == names, "mesh --odt: report lines %r" % p.stderr)
+    for r in stats.get("optimizers", []):
+        for key in ["stop", "seconds", "iterations", "moves", "min_dihedral_before",
+                    "min_dihedral_after"]:
+            check(key in r, "mesh --odt: report lacks %s: %r" % (key, r))
+    if names[:1] == ["odt"]:
+        odt = stats["optimizers"][0]
+        check(odt["iterations"] <= 5, "mesh --odt: more than 5 iterations: %r" % odt)
+    meshcheck_sphere(out, "mesh --odt", stats.get("tetrahedra"))
+
+
+def test_optimize_end_to_end(tmp):
+    raw = os.path.join(tmp, "raw.mesh")
+    run(["mesh", "--shape", "sphere", "--facet-size", "0.15", "--cell-size", "0.15",
+         "--no-optimize", "-o", raw])
+    # Defaults: the perturber and the exuder.
+    out = os.path.join(tmp, "optimized.mesh")
+    args = ["optimize", raw, "--shape", "sphere", "-o", out]
+    p = run(args)
+    check(report_names(p, args) == ["perturb", "exude"],
+          "optimize: want perturb and exude report lines: %r" % p.stderr)
+    check(p.stdout.startswith("wrote " + out), "optimize: no summary: %r" % p.stdout)
+    meshcheck_sphere(out, "optimize")
+    # --stats, a smoother alone, another format.
+    out = os.path.join(tmp, "lloyd.vtu")
+    args = ["optimize", raw, "--lloyd", "--lloyd-max-iterations", "3", "--no-perturb",
+            "--no-exude", "--seed", "7", "-o", out, "--stats"]
+    p = run(args)
+    stats = json_stats(p, args)
+    names = [r.get("name") for r in stats.get("optimizers", [])]
+    check(names == ["lloyd"], "optimize --lloyd: optimizers %r" % names)
+    check(report_names(p, args) == ["lloyd"], "optimize --lloyd: report lines %r" % p.stderr)
+    check(os.path.exists(out) and os.path.getsize(out) > 0, "optimize --lloyd: no .vtu written")
+    # No optimizer at all: the mesh comes through.
+    out = os.path.join(tmp, "same.mesh")
+    args = ["optimize", raw, "--no-optimize", "-o", out, "--stats"]
+    p = run(args)
+    stats = json_stats(p, args)
+    check(stats.get("optimizers") == [], "optimize --no-optimize: %r" % stats.get("optimizers"))
+    meshcheck_sphere(out, "optimize --no-optimize")
+
+
+NEEDS_OPTIMIZERS = [test_readme_main_job, test_mesh_optimizers_stats, test_optimize_end_to_end]
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    test_issue_command(tmp)
+    test_formats(tmp)
+    test_bound(tmp)
+    test_no_optimize(tmp)
+    test_bad_input(tmp)
+    test_help()
+    for test in NEEDS_OPTIMIZERS:
+        test(tmp)
 
 if failures:
     print("\n".join("FAIL: " + f for f in failures))

@@ -1,6 +1,7 @@
 // The quality report and its JSON form: figures for a mesh whose answer is
 // known (Kuhn tetrahedra: dihedral angles 45, 60, 90; radius-edge sqrt(3)/2),
-// JSON that a strict independent parser accepts, null for what is not finite.
+// JSON that a strict independent parser accepts, null for what is not finite,
+// the optimizers' reports.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -124,6 +125,52 @@ TEST(StatsJson, FieldsOfAKnownMesh) {
   EXPECT_EQ(j["subdomains"]["2"].number, 24);
   EXPECT_EQ(j["patches"].size(), 7u);
   for (int p = 1; p <= 7; ++p) EXPECT_EQ(j["patches"][std::to_string(p)].number, 8) << p;
+  EXPECT_EQ(j["optimizers"].kind, JsonValue::Kind::array);
+  EXPECT_EQ(j["optimizers"].size(), 0u);
+}
+
+TEST(StatsJson, OptimizerReports) {
+  Mesh m = cube_block_mesh();
+  OptimizerReport odt;
+  odt.name = "odt";
+  odt.stop = OptimizeStop::converged;
+  odt.seconds = 0.1;
+  odt.iterations = 12;
+  odt.moves = 3456;
+  odt.min_dihedral_before = 1.0 / 3;
+  odt.min_dihedral_after = 12.5;
+  OptimizerReport exude;
+  exude.name = "exude \"quoted\"\n";  // escaped, whatever the name
+  exude.stop = OptimizeStop::time_limit;
+  exude.min_dihedral_before = std::nan("");
+  m.optimization = {odt, exude};
+  const std::string json = stats_json(m);
+  expect_strict_json(json);
+  const JsonValue j = parse_json(json);
+  ASSERT_EQ(j["optimizers"].size(), 2u);
+  const JsonValue& a = j["optimizers"][0];
+  EXPECT_EQ(a.size(), 7u);
+  EXPECT_EQ(a["name"].string, "odt");
+  EXPECT_EQ(a["stop"].string, "converged");
+  EXPECT_EQ(a["seconds"].number, 0.1);
+  EXPECT_EQ(a["iterations"].number, 12);
+  EXPECT_EQ(a["moves"].number, 3456);
+  EXPECT_EQ(a["min_dihedral_before"].number, 1.0 / 3);
+  EXPECT_EQ(a["min_dihedral_after"].number, 12.5);
+  const JsonValue& b = j["optimizers"][1];
+  EXPECT_EQ(b["name"].string, "exude \"quoted\"\n");
+  EXPECT_EQ(b["stop"].string, "time_limit");
+  EXPECT_EQ(b["seconds"].number, 0);
+  EXPECT_EQ(b["min_dihedral_before"].kind, JsonValue::Kind::null);
+}
+
+TEST(OptimizeStop, Names) {
+  EXPECT_STREQ(to_string(OptimizeStop::bound_reached), "bound_reached");
+  EXPECT_STREQ(to_string(OptimizeStop::time_limit), "time_limit");
+  EXPECT_STREQ(to_string(OptimizeStop::converged), "converged");
+  EXPECT_STREQ(to_string(OptimizeStop::iteration_limit), "iteration_limit");
+  EXPECT_STREQ(to_string(OptimizeStop::cannot_improve), "cannot_improve");
+  EXPECT_STREQ(to_string(OptimizeStop::cancelled), "cancelled");
 }
 
 TEST(StatsJson, NumbersRoundTrip) {
