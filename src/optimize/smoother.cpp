@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/constructions.hpp"
 #include "optimize/optimizers.hpp"
 #include "optimize/run_clock.hpp"
 
@@ -27,7 +28,38 @@ namespace {
 
 constexpr int kDefaultMaxIterations = 1000;
 
+// On a surface, the 2D analogue: the area-weighted mean of the circumcentres
+// of the vertex's facets in the complex (on its own patch). The circumcentres
+// of the flat tetrahedra along the boundary lie far off, so the volume rule
+// would throw surface vertices about.
+Vec3 surface_odt_target(const Mover& m, VertexId v, bool& ok) {
+  const auto& tri = m.tri();
+  const auto& c = m.complex();
+  Vec3 sum{0, 0, 0};
+  double area = 0;
+  for (TetId t : m.star(v)) {
+    if (!c.complex_mask(t)) continue;
+    const int lt = std::max(c.label(t), 0);
+    for (int f = 0; f < 4; ++f) {
+      if (!c.in_complex(t, f) || tri.vertex(t, f) == v) continue;
+      if (lt <= std::max(c.label(tri.neighbor(t, f)), 0)) continue;  // once per facet
+      if (c.facet(t, f).patch != c.vertex_index(v)) continue;
+      const Vec3& a = tri.point(tri.vertex(t, triangulation::kFacet[f][0]));
+      const Vec3& b = tri.point(tri.vertex(t, triangulation::kFacet[f][1]));
+      const Vec3& d = tri.point(tri.vertex(t, triangulation::kFacet[f][2]));
+      const auto z = geometry::weighted_circumcenter(a, 0, b, 0, d, 0);
+      if (!z) continue;
+      const double ar = norm(cross(b - a, d - a));
+      sum = sum + ar * *z;
+      area += ar;
+    }
+  }
+  ok = area > 0;
+  return ok ? sum * (1 / area) : tri.point(v);
+}
+
 Vec3 odt_target(const Mover& m, VertexId v, bool& ok) {
+  if (m.on_surface(v)) return surface_odt_target(m, v, ok);
   const auto& tri = m.tri();
   Vec3 sum{0, 0, 0};
   double volume = 0;
