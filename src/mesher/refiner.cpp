@@ -198,7 +198,7 @@ void Refiner::update_tet(TetId t) {
       tri_.weight(v[2]), tri_.point(v[3]), tri_.weight(v[3]), 0x1p-24);
   if (!z) throw InternalError("mesher: flat tetrahedron " + std::to_string(t));
   tets_[t].cc = *z;
-  const int sub = domain_.subdomain(tets_[t].cc);
+  const int sub = subdomain(tets_[t].cc);
   tets_[t].label = sub;
   double priority;
   if (queueing_ && sub > 0 && cell_is_bad(t, priority))
@@ -210,6 +210,21 @@ void Refiner::clear_facet(TetId t, int f) {
     facet_info_.erase(4 * t + uint32_t(f));
     tets_[t].rmask &= uint8_t(~(1u << f));
   }
+}
+
+int Refiner::subdomain(const Vec3& p) {
+  if (queueing_) return domain_.subdomain(p);
+  if (labels_.empty()) labels_.resize(8192);
+  uint64_t h = 0;
+  for (double x : {p.x, p.y, p.z}) {
+    uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    h = (h ^ u) * 0x9E3779B97F4A7C15ull;
+  }
+  Label& c = labels_[(h >> 40) & (labels_.size() - 1)];
+  if (c.label != -2 && c.p == p) return c.label;
+  c = {p, domain_.subdomain(p)};
+  return c.label;
 }
 
 std::optional<SurfacePoint> Refiner::crossing(const Vec3& a, const Vec3& b, bool ray) {

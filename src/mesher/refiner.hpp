@@ -154,6 +154,14 @@ class Refiner {
   };
   std::vector<Crossing> crossings_;
   std::optional<SurfacePoint> crossing(const Vec3& a, const Vec3& b, bool ray);
+  // The same for subdomain queries (labels of the tetrahedra an undo
+  // restores).
+  struct Label {
+    Vec3 p;
+    int label = -2;
+  };
+  std::vector<Label> labels_;
+  int subdomain(const Vec3& p);
   std::vector<TetId> created_sorted_;  // scratch of update_after_move
 };
 
