@@ -14,6 +14,24 @@ using triangulation::kFacet;
 using triangulation::kGhost;
 using triangulation::kNoVertex;
 
+// arccos in degrees to about 1e-6 degrees, with one square root: the
+// polynomial approximation of Abramowitz & Stegun 4.4.46 (|error| <= 2e-8
+// radians on [0, 1]), mirrored for negative arguments. A third of the cost of
+// std::acos, which dominated the optimizers' angle computations.
+double fast_acos_degrees(double x) {
+  const double a = std::fabs(x);
+  double p = -0.0012624911;
+  p = p * a + 0.0066700901;
+  p = p * a - 0.0170881256;
+  p = p * a + 0.0308918810;
+  p = p * a - 0.0501743046;
+  p = p * a + 0.0889789874;
+  p = p * a - 0.2145988016;
+  p = p * a + 1.5707963050;
+  const double r = std::sqrt(1 - a) * p;
+  return (x >= 0 ? r : std::numbers::pi - r) * (180.0 / std::numbers::pi);
+}
+
 double fast_min_dihedral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   // Outward area normals of the faces opposite a, b, c, d; the dihedral angle
   // at the edge two faces share is pi minus the angle of their normals.
@@ -27,7 +45,7 @@ double fast_min_dihedral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
   double best = -1;  // largest cosine of an interior angle = smallest angle
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) best = std::max(best, -dot(n[i], n[j]) / (len[i] * len[j]));
-  return std::acos(std::clamp(best, -1.0, 1.0)) * (180.0 / std::numbers::pi);
+  return fast_acos_degrees(std::clamp(best, -1.0, 1.0));
 }
 
 Mover::Mover(mesher::Refiner& refiner)
@@ -117,6 +135,17 @@ double Mover::mesh_min() const {
     if (in_mesh(t)) m = std::min(m, angle(t));
   });
   return m;
+}
+
+bool Mover::on_one_patch(VertexId v) const {
+  const int patch = r_.vertex_index(v);
+  for (TetId t : star(v)) {
+    const uint8_t mask = r_.complex_mask(t);
+    if (!mask) continue;
+    for (int f = 0; f < 4; ++f)
+      if ((mask >> f & 1) && tri_.vertex(t, f) != v && r_.facet(t, f).patch != patch) return false;
+  }
+  return true;
 }
 
 std::optional<Vec3> Mover::normal(VertexId v) const {
@@ -215,15 +244,15 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
                      double* created_min_out) {
   ++attempts_;
   if (r_.vertex_dimension(v) == 3 && domain_.subdomain(p) != r_.vertex_index(v)) return false;
-  const Vec3 old_p = tri_.point(v);
-  const double old_w = tri_.weight(v);
   apply(v, p, w);
   const double m = created_min();
   if (created_min_out) *created_min_out = m;
   const bool good = allow_equal ? m >= must_beat : m > must_beat;
   if (good && region_sound(v)) return true;
   ++undone_;
-  apply(v, old_p, old_w);
+  tri_.undo_move();
+  star_of_ = kNoVertex;
+  r_.update_after_move();
   return false;
 }
 

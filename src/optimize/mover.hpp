@@ -50,7 +50,13 @@ class Mover {
 
   // Whether v may move at all (corners and curve vertices do not), and
   // whether it moves on a surface.
-  bool movable(VertexId v) const { return r_.vertex_dimension(v) >= 2; }
+  // Surface vertices whose facets lie on more than one patch sit where
+  // surfaces meet, on a curve that is not protected yet: they stay too.
+  bool movable(VertexId v) const {
+    const int d = r_.vertex_dimension(v);
+    return d == 3 || (d == 2 && on_one_patch(v));
+  }
+  bool on_one_patch(VertexId v) const;
   bool on_surface(VertexId v) const { return r_.vertex_dimension(v) == 2; }
   // Unit normal of the surface at surface vertex v (from its facets of the
   // complex on its own patch), or nullopt when it has none.

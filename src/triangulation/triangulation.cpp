@@ -72,6 +72,21 @@ struct Triangulation::Scratch {
   std::vector<TetId> star, seeds, inside, main_of;
   // move
   std::vector<TetId> removed_first, created_first, removed_all, created_all;
+  std::vector<std::pair<uint64_t, uint32_t>> recone_edges;  // (edge, boundary index)
+  // The last move's journal, for undo_move(): the vertex, its old point and
+  // weight, and the records of the tetrahedra the move deleted (old slot,
+  // its 8 words).
+  struct Record {
+    TetId slot;
+    uint32_t w[8];
+  };
+  std::vector<Record> journal;
+  VertexId journal_v = kNoVertex;
+  Vec3 journal_p;
+  double journal_w = 0;
+  bool journal_valid = false, journal_insert = false;
+  std::vector<FacetKey> journal_keys;
+  std::vector<VertexId> recone_vertices;
   std::vector<VertexId> link;
   std::vector<FacetKey> facets;
   std::vector<uint32_t> wall;
@@ -140,6 +155,7 @@ Triangulation& Triangulation::operator=(const Triangulation& o) {
 }
 
 void Triangulation::clear() {
+  if (scratch_) scratch_->journal_valid = false;
   // Keeps the buffers' capacity: the removal code clears a small triangulation
   // per call.
   points_.clear();
@@ -230,6 +246,7 @@ InsertResult Triangulation::insert(const Vec3& p, double w, TetId hint) {
 
 InsertResult Triangulation::insert(const Vec3& p, double w, TetId hint,
                                    const CavityFilter& accept) {
+  scratch_->journal_valid = false;
   check_input(p, w, points_.size());
   const VertexId v = new_vertex(p, w);
   if (dimension_ < 3) {
@@ -255,6 +272,7 @@ InsertResult Triangulation::insert(const Vec3& p, double w, TetId hint,
 std::vector<VertexId> Triangulation::insert_bulk(std::span<const Vec3> pts,
                                                  std::span<const double> ws, uint64_t seed,
                                                  BulkIds ids) {
+  scratch_->journal_valid = false;
   if (!ws.empty() && ws.size() != pts.size())
     throw InputError("triangulation: " + std::to_string(ws.size()) + " weights for " +
                      std::to_string(pts.size()) + " points");
@@ -543,6 +561,64 @@ InsertResult Triangulation::insert_vertex(VertexId v, TetId hint, const CavityFi
                    : insert_vertex_impl<false>(v, hint, accept);
 }
 
+// Replaces the cavity (cavity_, marked kIn, its boundary in S.boundary with
+// the outer neighbours marked kOut) by the cone from v over its boundary,
+// reusing the cavity's slots; clears the marks and fills created_.
+void Triangulation::star_cavity() {
+  Scratch& S = *scratch_;
+  uint8_t* mark = mark_.data();
+  created_.clear();
+  for (TetId c : cavity_)
+    if (is_infinite(c)) --n_infinite_tets_;
+  S.reset_edges(S.boundary.size() * 3 / 2 + 1);
+  size_t reuse = 0;
+  for (const auto& b : S.boundary) {
+    TetId t;
+    if (reuse < cavity_.size()) {
+      t = cavity_[reuse++];
+    } else {
+      t = new_tet();
+      mark = mark_.data();
+    }
+    created_.push_back(t);
+    mark[t] = 0;
+    VertexId* tv = &tets_[8 * t];
+    std::memcpy(tv, b.v, sizeof b.v);
+    bool infinite = false;
+    for (int i = 0; i < 4; ++i) {
+      if (tv[i] == kGhost)
+        infinite = true;
+      else
+        vertex_tet_[tv[i]] = t;
+    }
+    n_infinite_tets_ += infinite;
+    tets_[8 * t + 4 + b.f] = b.outer;
+    tets_[slot_index(b.outer)] = 4 * t + b.f;
+    // The three facets through v: matched with their twins by the edge they
+    // have opposite to v's side.
+    for (int k = 0; k < 3; ++k) {
+      const int i = kOther[b.f][k][0];
+      const VertexId e0 = tv[kOther[b.f][k][1]], e1 = tv[kOther[b.f][k][2]];
+      const uint64_t key = e0 < e1 ? (uint64_t(e0) << 32 | e1) : (uint64_t(e1) << 32 | e0);
+      const uint32_t twin = S.match_edge(key, 4 * t + uint32_t(i));
+      if (twin != kNoTet) {
+        tets_[8 * t + 4 + i] = twin;
+        tets_[slot_index(twin)] = 4 * t + uint32_t(i);
+      }
+    }
+  }
+  for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+  // Cavity slots not reused (v hid vertices, or a move's region had more
+  // tetrahedra than boundary facets) are freed.
+  for (; reuse < cavity_.size(); ++reuse) {
+    const TetId c = cavity_[reuse];
+    tets_[8 * c] = kDeadMark;
+    mark[c] = 0;
+    free_tets_.push_back(c);
+    --n_tets_;
+  }
+}
+
 template <bool kWeighted>
 InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const CavityFilter* accept) {
   Scratch& S = *scratch_;
@@ -639,55 +715,11 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
       }
   }
 
-  // Star the boundary from v, reusing the cavity's slots.
-  for (TetId c : cavity_)
-    if (is_infinite(c)) --n_infinite_tets_;
-  S.reset_edges(S.boundary.size() * 3 / 2 + 1);
-  size_t reuse = 0;
-  for (const auto& b : S.boundary) {
-    TetId t;
-    if (reuse < cavity_.size()) {
-      t = cavity_[reuse++];
-    } else {
-      t = new_tet();
-      mark = mark_.data();
-    }
-    created_.push_back(t);
-    mark[t] = 0;
-    VertexId* tv = &tets_[8 * t];
-    std::memcpy(tv, b.v, sizeof b.v);
-    bool infinite = false;
-    for (int i = 0; i < 4; ++i) {
-      if (tv[i] == kGhost)
-        infinite = true;
-      else
-        vertex_tet_[tv[i]] = t;
-    }
-    n_infinite_tets_ += infinite;
-    tets_[8 * t + 4 + b.f] = b.outer;
-    tets_[slot_index(b.outer)] = 4 * t + b.f;
-    // The three facets through v: matched with their twins by the edge they
-    // have opposite to v's side.
-    for (int k = 0; k < 3; ++k) {
-      const int i = kOther[b.f][k][0];
-      const VertexId e0 = tv[kOther[b.f][k][1]], e1 = tv[kOther[b.f][k][2]];
-      const uint64_t key = e0 < e1 ? (uint64_t(e0) << 32 | e1) : (uint64_t(e1) << 32 | e0);
-      const uint32_t twin = S.match_edge(key, 4 * t + uint32_t(i));
-      if (twin != kNoTet) {
-        tets_[8 * t + 4 + i] = twin;
-        tets_[slot_index(twin)] = 4 * t + uint32_t(i);
-      }
-    }
-  }
-  for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
-  // Cavity slots not reused (only when v hid vertices) are freed.
-  for (; reuse < cavity_.size(); ++reuse) {
-    const TetId c = cavity_[reuse];
-    tets_[8 * c] = kDeadMark;
-    mark[c] = 0;
-    free_tets_.push_back(c);
-    --n_tets_;
-  }
+  if (S.journal_insert)  // a move's insertion step: keep the old tetrahedra's records
+    for (TetId c : cavity_)
+      if (!std::binary_search(S.created_first.begin(), S.created_first.end(), c))
+        journal_tets(std::span<const TetId>(&c, 1));
+  star_cavity();
   vstate_[v] = VertexState::active;
   ++n_active_vertices_;
   last_tet_ = created_.front();
@@ -824,6 +856,7 @@ DualOfFacet Triangulation::dual(TetId t, int f) const {
 // Removal and move
 
 void Triangulation::remove(VertexId v) {
+  scratch_->journal_valid = false;
   if (!is_active(v))
     throw InputError("triangulation: cannot remove vertex " + std::to_string(v) +
                      ": it is not a vertex of the triangulation");
@@ -1036,13 +1069,22 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   }
   if (weighted_ && scratch_->vertex_stamp.size() < points_.size())
     scratch_->vertex_stamp.resize(points_.capacity(), 0);
+  Scratch& S = *scratch_;
+  S.journal.clear();
+  S.journal_v = v;
+  S.journal_p = points_[v];
+  S.journal_w = weight(v);
+  S.journal_valid = true;
   if (move_in_place(v, p, w)) return InsertStatus::inserted;
+  if (move_by_recone(v, p, w)) return InsertStatus::inserted;
 
   // The star changes: remove, then insert at the new place. The lists of
   // deleted and created tetrahedra cover both steps: deleted = the old star
   // and the old tetrahedra the insertion destroyed; created = what is alive
   // of both steps' new tetrahedra.
-  Scratch& S = *scratch_;
+  S.star.clear();
+  incident_tets(v, S.star);
+  journal_tets(S.star);
   remove_impl(v);
   S.removed_first.assign(cavity_.begin(), cavity_.end());
   S.created_first.assign(created_.begin(), created_.end());
@@ -1051,7 +1093,10 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   if (weighted_) weights_[v] = w;
   vstate_[v] = VertexState::pending;
   const TetId hint = last_tet_;
+  S.journal_insert = true;
   const InsertResult r = insert_vertex(v, hint);
+  S.journal_insert = false;
+  if (r.status != InsertStatus::inserted || r.hidden_vertices > 0) S.journal_valid = false;
   // insert_vertex set cavity_/created_ to its own step (and left them as the
   // removal's if v ended up hidden or a duplicate).
   const bool inserted = r.status == InsertStatus::inserted;
@@ -1074,6 +1119,204 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   cavity_.assign(removed.begin(), removed.end());
   created_.assign(created.begin(), created.end());
   return r.status;
+}
+
+void Triangulation::journal_tets(std::span<const TetId> tets) {
+  Scratch& S = *scratch_;
+  for (TetId t : tets) {
+    Scratch::Record r;
+    r.slot = t;
+    std::memcpy(r.w, &tets_[8 * t], sizeof r.w);
+    S.journal.push_back(r);
+  }
+}
+
+void Triangulation::undo_move() {
+  Scratch& S = *scratch_;
+  if (!S.journal_valid || !is_active(S.journal_v))
+    throw InternalError("triangulation: undo_move without a move to undo");
+  S.journal_valid = false;
+  const VertexId v = S.journal_v;
+  points_[v] = S.journal_p;
+  if (weighted_) weights_[v] = S.journal_w;
+  if (S.journal.empty()) {  // an in-place move: the star is unchanged
+    std::swap(cavity_, created_);
+    return;
+  }
+  // The tetrahedra of the move go; the old ones come back in free slots,
+  // linked to each other through the map and to the unchanged outer ones.
+  std::vector<TetId> gone(created_.begin(), created_.end());
+  for (TetId t : gone) kill_tet(t);
+  created_.clear();
+  for (size_t i = 0; i < S.journal.size(); ++i) {
+    const TetId t = new_tet();
+    mark_[t] = 0;
+    created_.push_back(t);
+  }
+  // Facets shared by two restored tetrahedra are matched by their vertices
+  // (a record taken after the removal step points into the removal's own
+  // tetrahedra on those facets); the others keep their recorded outer
+  // neighbour, which the move did not touch.
+  auto& keys = S.journal_keys;
+  keys.clear();
+  for (size_t i = 0; i < S.journal.size(); ++i) {
+    const auto& r = S.journal[i];
+    const TetId t = created_[i];
+    bool infinite = false;
+    for (int j = 0; j < 4; ++j) {
+      tets_[8 * t + j] = r.w[j];
+      if (r.w[j] == kGhost)
+        infinite = true;
+      else
+        vertex_tet_[r.w[j]] = t;
+    }
+    n_infinite_tets_ += infinite;
+    for (int f = 0; f < 4; ++f) {
+      std::array<VertexId, 3> k = {r.w[kFacet[f][0]], r.w[kFacet[f][1]], r.w[kFacet[f][2]]};
+      std::sort(k.begin(), k.end());
+      keys.push_back({k, 4 * uint32_t(i) + uint32_t(f)});  // by journal index
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  auto slot_of = [&](uint32_t k) { return 4 * created_[k >> 2] + (k & 3); };
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const uint32_t a = slot_of(keys[i].slot);
+    if (i + 1 < keys.size() && keys[i + 1].k == keys[i].k) {
+      const uint32_t b = slot_of(keys[i + 1].slot);
+      tets_[slot_index(a)] = b;
+      tets_[slot_index(b)] = a;
+      ++i;
+      continue;
+    }
+    const uint32_t outer = S.journal[keys[i].slot >> 2].w[4 + (keys[i].slot & 3)];
+    tets_[slot_index(a)] = outer;
+    tets_[slot_index(outer)] = a;
+  }
+  cavity_.assign(gone.begin(), gone.end());
+  last_tet_ = created_.front();
+}
+
+// Power test of x against the tetrahedron with vertices q (positively
+// oriented, finite, not yet built), with the triangulation's perturbation.
+bool Triangulation::conflict_with(const VertexId q[4], VertexId x) const {
+  const Vec3 &a = points_[q[0]], &b = points_[q[1]], &c = points_[q[2]], &d = points_[q[3]];
+  const double wa = weight(q[0]), wb = weight(q[1]), wc = weight(q[2]), wd = weight(q[3]);
+  const int r = geometry::power_test(a, wa, b, wb, c, wc, d, wd, points_[x], weight(x));
+  if (r != 0) return r > 0;
+  return geometry::power_test_sos(a, wa, q[0], b, wb, q[1], c, wc, q[2], d, wd, q[3], points_[x],
+                                  weight(x), x) > 0;
+}
+
+// The move re-cones a region when v's new place (p, w) sees it all: the
+// region is v's star plus every tetrahedron around it that (p, w) is in
+// conflict with, and the cone from (p, w) over its boundary replaces it when
+// every cone tetrahedron is positively oriented, every facet between two of
+// them is locally regular (those on the boundary are, by construction), and
+// no vertex of the region is left inside it. Then the result is locally
+// regular everywhere, hence the regular triangulation. Most of the
+// optimizers' moves (short steps, growing weights) pass, and skip the
+// removal's link triangulation.
+bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
+  Scratch& S = *scratch_;
+  S.star.clear();
+  incident_tets(v, S.star);
+  for (TetId t : S.star)
+    if (is_infinite(t)) return false;
+  const Vec3 old_p = points_[v];
+  const double old_w = weight(v);
+  points_[v] = p;
+  if (weighted_) weights_[v] = w;
+  uint8_t* mark = mark_.data();
+  cavity_.assign(S.star.begin(), S.star.end());
+  for (TetId t : cavity_) mark[t] = kIn;
+  S.boundary.clear();
+  bool ok = true;
+  for (size_t q = 0; q < cavity_.size() && ok; ++q) {
+    const TetId c = cavity_[q];
+    for (int f = 0; f < 4; ++f) {
+      const uint32_t slot = tets_[8 * c + 4 + f];
+      const TetId n = slot >> 2;
+      if (mark[n] == kIn) continue;
+      if (mark[n] != kOut) {
+        if (conflict(n, v)) {
+          if (is_infinite(n)) {
+            ok = false;
+            break;
+          }
+          mark[n] = kIn;
+          cavity_.push_back(n);
+          continue;
+        }
+        mark[n] = kOut;
+      }
+      Scratch::Boundary b;
+      std::memcpy(b.v, &tets_[8 * c], sizeof b.v);
+      b.v[f] = v;
+      b.outer = slot;
+      b.f = uint8_t(f);
+      S.boundary.push_back(b);
+    }
+  }
+  // Every cone tetrahedron positive; every edge of the boundary on exactly
+  // two boundary facets; the facet between their cone tetrahedra regular.
+  auto& edges = S.recone_edges;
+  edges.clear();
+  for (size_t i = 0; ok && i < S.boundary.size(); ++i) {
+    const auto& b = S.boundary[i];
+    if (orient3d(points_[b.v[0]], points_[b.v[1]], points_[b.v[2]], points_[b.v[3]]) <= 0) {
+      ok = false;
+      break;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const VertexId e0 = b.v[kOther[b.f][k][1]], e1 = b.v[kOther[b.f][k][2]];
+      const uint64_t key = e0 < e1 ? (uint64_t(e0) << 32 | e1) : (uint64_t(e1) << 32 | e0);
+      edges.push_back({key, uint32_t(i)});
+    }
+  }
+  if (ok) {
+    std::sort(edges.begin(), edges.end());
+    for (size_t i = 0; ok && i < edges.size(); i += 2) {
+      if (i + 1 >= edges.size() || edges[i].first != edges[i + 1].first ||
+          (i + 2 < edges.size() && edges[i + 2].first == edges[i].first)) {
+        ok = false;
+        break;
+      }
+      const auto& b1 = S.boundary[edges[i].second];
+      const auto& b2 = S.boundary[edges[i + 1].second];
+      // The apex of b2 across the shared facet (v, e0, e1): its corner that
+      // is neither v nor on the edge.
+      const VertexId e0 = VertexId(edges[i].first >> 32), e1 = VertexId(edges[i].first);
+      VertexId apex = kNoVertex;
+      for (int j = 0; j < 4; ++j)
+        if (b2.v[j] != v && b2.v[j] != e0 && b2.v[j] != e1) apex = b2.v[j];
+      if (apex == kNoVertex || conflict_with(b1.v, apex)) ok = false;
+    }
+  }
+  if (ok) {  // no vertex of the region may vanish inside it
+    auto& on = S.recone_vertices;
+    on.clear();
+    for (const auto& b : S.boundary)
+      for (int j = 0; j < 4; ++j) on.push_back(b.v[j]);
+    std::sort(on.begin(), on.end());
+    for (TetId c : cavity_)
+      for (int j = 0; j < 4 && ok; ++j)
+        if (!std::binary_search(on.begin(), on.end(), tets_[8 * c + j])) ok = false;
+  }
+  if (!ok) {
+    for (TetId c : cavity_) mark[c] = 0;
+    for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+    // Outer tetrahedra tested before the search stopped.
+    for (TetId c : cavity_)
+      for (int f = 0; f < 4; ++f) mark[tets_[8 * c + 4 + f] >> 2] = 0;
+    points_[v] = old_p;
+    if (weighted_) weights_[v] = old_w;
+    cavity_.clear();
+    return false;
+  }
+  journal_tets(cavity_);
+  star_cavity();
+  last_tet_ = created_.front();
+  return true;
 }
 
 // The move keeps the star's combinatorics when every tetrahedron of the star

@@ -141,6 +141,11 @@ class Triangulation {
   // (uniqueness), possibly with other tetrahedron ids.
   InsertStatus move(VertexId v, const Vec3& p, double weight);
   InsertStatus move(VertexId v, const Vec3& p) { return move(v, p, weight(v)); }
+  // Undoes the last move, which must have returned inserted and been the last
+  // change: the same triangulation as before it (possibly in other slots),
+  // without recomputing anything; the lists of deleted and created
+  // tetrahedra then describe the undo. Throws InternalError otherwise.
+  void undo_move();
 
   // Removes everything.
   void clear();
@@ -274,6 +279,10 @@ class Triangulation {
   }
   void remove_impl(VertexId v);
   bool move_in_place(VertexId v, const Vec3& p, double w);
+  bool move_by_recone(VertexId v, const Vec3& p, double w);
+  bool conflict_with(const VertexId q[4], VertexId x) const;
+  void star_cavity();
+  void journal_tets(std::span<const TetId> tets);
 
   template <class T>
   using Array = std::vector<T, util::HugePageAllocator<T>>;
