@@ -141,6 +141,11 @@ OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
       if (m.movable(tri.vertex(t, i))) active[tri.vertex(t, i)] = 1;
   });
   std::vector<std::pair<VertexId, Vec3>> moves;
+  struct LastMove {
+    int iteration = -2;
+    Vec3 d{0, 0, 0};
+  };
+  std::vector<LastMove> last(tri.vertex_capacity());
   std::vector<TetId> ring;
   std::vector<Vec3> poly;
   std::vector<VertexId> seen, around;
@@ -166,14 +171,21 @@ OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
         d = d - dot(d, *n) * *n;
       }
       const double ratio = norm(d) / L;
-      largest = std::max(largest, ratio);
       if (ratio < o.freeze_bound) {
         active[v] = 0;  // frozen until a neighbour moves
         continue;
       }
+      // A vertex sent back the way it came (its target jumps across it from
+      // one iteration to the next, as next to the unprotected curves where
+      // surfaces meet) oscillates: it stays where it is and does not count
+      // against convergence.
+      if (last[v].iteration + 1 == it && dot(d, last[v].d) < -0.5 * norm(d) * norm(last[v].d)) {
+        active[v] = 0;
+        continue;
+      }
       moves.push_back({v, tri.point(v) + d});
     }
-    if (largest < o.convergence) {
+    if (moves.empty()) {
       rep.stop = OptimizeStop::converged;
       break;
     }
@@ -199,14 +211,24 @@ OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
           break;
         }
       }
-      if (!kept) continue;
+      if (!kept) continue;  // refused: it stays, and waits for its neighbours
       ++rep.moves;
+      largest = std::max(largest, norm(tri.point(v) - p) / m.shortest_edge(v));
+      if (last.size() <= v) last.resize(tri.vertex_capacity());
+      last[v] = {it, tri.point(v) - p};
       active.resize(tri.vertex_capacity(), 0);
       active[v] = 1;
       around.clear();
       tri.adjacent_vertices(v, around);
       for (VertexId u : around)
         if (u != triangulation::kGhost && m.movable(u)) active[u] = 1;
+    }
+    // Converged when no kept move was longer than `convergence` times the
+    // vertex's shortest edge (refused moves do not count: those vertices
+    // cannot move).
+    if (!stopped && largest < o.convergence) {
+      rep.stop = OptimizeStop::converged;
+      break;
     }
   }
   rep.min_dihedral_after = m.mesh_min();

@@ -1,0 +1,100 @@
+// The optimizers' fast angle against the careful quality measure, and the
+// Mover's move / undo on a small mesh complex.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "mesher/refiner.hpp"
+#include "optimize/mover.hpp"
+#include "optimize/quality.hpp"
+#include "tessa/tessa.hpp"
+
+namespace tessa::optimize {
+namespace {
+
+TEST(FastMinDihedral, AgreesWithTetQuality) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Vec3 p[4];
+    for (auto& q : p) q = {u(rng), u(rng), u(rng)};
+    if (k % 4 == 0) p[3] = 0.5 * (p[0] + p[1]) + 1e-3 * Vec3{u(rng), u(rng), u(rng)};  // slivers
+    const double careful = tet_quality(p[0], p[1], p[2], p[3]).min_dihedral;
+    const double fast = fast_min_dihedral(p[0], p[1], p[2], p[3]);
+    worst = std::max(worst, std::fabs(careful - fast));
+  }
+  EXPECT_LT(worst, 1e-5);  // degrees
+  // Degenerate corners: no NaN.
+  const Vec3 o{0, 0, 0};
+  EXPECT_EQ(fast_min_dihedral(o, o, Vec3{1, 0, 0}, Vec3{0, 1, 0}), 0);
+}
+
+using Key = std::vector<std::array<double, 3>>;
+
+Key corners(const Mesh& m, const uint32_t* v, int n) {
+  Key k;
+  for (int i = 0; i < n; ++i)
+    k.push_back({m.vertices[v[i]].x, m.vertices[v[i]].y, m.vertices[v[i]].z});
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+std::set<std::pair<Key, int>> cells(const Mesh& m) {
+  std::set<std::pair<Key, int>> s;
+  for (size_t i = 0; i < m.tetrahedra.size(); ++i)
+    s.insert({corners(m, m.tetrahedra[i].data(), 4), m.tetrahedron_subdomain[i]});
+  return s;
+}
+
+std::set<std::pair<Key, int>> facets(const Mesh& m) {
+  std::set<std::pair<Key, int>> s;
+  for (size_t i = 0; i < m.triangles.size(); ++i)
+    s.insert({corners(m, m.triangles[i].data(), 3), m.triangle_patch[i]});
+  return s;
+}
+
+TEST(Mover, RefusedMoveRestoresTheComplex) {
+  auto domain = make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2});
+  MeshCriteria c;
+  c.facet.angle = 30;
+  c.facet.size = 0.25;
+  c.facet.distance = 0.05;
+  c.cell.radius_edge_ratio = 2;
+  c.cell.size = 0.25;
+  MeshOptions o;
+  o.optimize = OptimizeOptions::none();
+  mesher::Refiner r(*domain, c, o);
+  r.initialize();
+  r.refine();
+  const Mesh before = r.extract();
+  Mover m(r);
+  // Every vertex is pushed halfway to a neighbour and asked to beat 180
+  // degrees: each move is refused and undone.
+  std::vector<triangulation::VertexId> around;
+  size_t tried = 0;
+  for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity(); v += 7) {
+    if (!m.tri().is_active(v) || !m.movable(v)) continue;
+    around.clear();
+    m.tri().adjacent_vertices(v, around);
+    triangulation::VertexId u = around[0] == triangulation::kGhost ? around[1] : around[0];
+    const Vec3 p = 0.6 * m.tri().point(v) + 0.4 * m.tri().point(u);
+    EXPECT_FALSE(m.try_move(v, p, 0, 180));
+    ++tried;
+  }
+  EXPECT_GT(tried, 10u);
+  ASSERT_TRUE(m.tri().validate().ok);
+  // The same complex, whatever the slots (extract numbers vertices in the
+  // order the tetrahedra's slots give): compare by coordinates.
+  const Mesh after = r.extract();
+  EXPECT_EQ(cells(after), cells(before));
+  EXPECT_EQ(facets(after), facets(before));
+}
+
+}  // namespace
+}  // namespace tessa::optimize

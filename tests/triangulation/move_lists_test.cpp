@@ -1,0 +1,278 @@
+// Triangulation::move's contract (triangulation.hpp): after a move, every
+// live tetrahedron not in last_created_tets() existed before with the same
+// vertices, every tetrahedron that existed before and is not in
+// last_removed_tets() still exists with the same vertices, a move that keeps
+// the star's combinatorics reports the star as both lists, and moving a
+// vertex back restores the same tetrahedra. Small and large moves, with and
+// without weights, on random points; validate() after every move.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "triangulation/triangulation.hpp"
+
+namespace tessa::triangulation {
+namespace {
+
+using geometry::Vec3;
+using Quad = std::array<VertexId, 4>;
+
+std::vector<Vec3> random_cube(size_t n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> p(n);
+  for (auto& q : p) q = {u(rng), u(rng), u(rng)};
+  return p;
+}
+
+Quad vertices_of(const Triangulation& t, TetId c) {
+  return {t.vertex(c, 0), t.vertex(c, 1), t.vertex(c, 2), t.vertex(c, 3)};
+}
+
+constexpr Quad kDead{kNoVertex, kNoVertex, kNoVertex, kNoVertex};
+
+// Every tetrahedron slot: the vertices of the live tetrahedron (finite or
+// infinite) in their stored order, kDead for a free slot.
+std::vector<Quad> snapshot(const Triangulation& t) {
+  std::vector<Quad> s(t.tet_capacity(), kDead);
+  t.for_each_tet([&](TetId c) { s[c] = vertices_of(t, c); });
+  return s;
+}
+
+bool existed(const std::vector<Quad>& before, TetId c) {
+  return c < before.size() && before[c] != kDead;
+}
+
+// Every live tetrahedron as a sorted vertex quadruple (the ghost included),
+// in sorted order: the triangulation independently of tetrahedron ids.
+std::vector<Quad> quad_set(const Triangulation& t) {
+  std::vector<Quad> s;
+  t.for_each_tet([&](TetId c) {
+    Quad q = vertices_of(t, c);
+    std::sort(q.begin(), q.end());
+    s.push_back(q);
+  });
+  std::sort(s.begin(), s.end());
+  return s;
+}
+
+struct MoveCounts {
+  size_t moves = 0, kept_combinatorics = 0, changed_combinatorics = 0, hidden = 0;
+};
+
+// Moves v to (p, w) and checks the contract of the two lists against the
+// triangulation before the move.
+void move_and_check(Triangulation& t, VertexId v, const Vec3& p, double w, MoveCounts& counts) {
+  const auto before = snapshot(t);
+  const auto quads_before = quad_set(t);
+  std::vector<TetId> star;
+  t.incident_tets(v, star);
+  const bool hull_vertex =
+      std::any_of(star.begin(), star.end(), [&](TetId c) { return t.is_infinite(c); });
+
+  const InsertStatus status = t.move(v, p, w);
+  ++counts.moves;
+  const auto report = t.validate();
+  ASSERT_TRUE(report.ok) << "after moving vertex " << v << ": " << report.message;
+  if (status == InsertStatus::inserted) {
+    ASSERT_TRUE(t.is_active(v));
+    EXPECT_EQ(t.point(v), p);
+    EXPECT_EQ(t.weight(v), w);
+  } else {
+    ++counts.hidden;
+    EXPECT_FALSE(t.is_active(v));
+  }
+
+  const std::set<TetId> removed(t.last_removed_tets().begin(), t.last_removed_tets().end());
+  const std::set<TetId> created(t.last_created_tets().begin(), t.last_created_tets().end());
+  // The removed ones existed before; the created ones are alive now.
+  for (TetId c : removed) ASSERT_TRUE(existed(before, c)) << "removed " << c << " did not exist";
+  for (TetId c : created) ASSERT_TRUE(t.is_tet(c)) << "created " << c << " is not alive";
+  // Every live tetrahedron not created existed before, unchanged.
+  size_t untouched = 0;
+  t.for_each_tet([&](TetId c) {
+    if (created.count(c)) return;
+    ++untouched;
+    ASSERT_TRUE(existed(before, c)) << "tetrahedron " << c << " is new but not listed as created";
+    ASSERT_EQ(before[c], vertices_of(t, c)) << "tetrahedron " << c << " changed unlisted";
+  });
+  // Every tetrahedron of before not removed is still there, unchanged.
+  for (TetId c = 0; c < before.size(); ++c) {
+    if (before[c] == kDead || removed.count(c)) continue;
+    ASSERT_TRUE(t.is_tet(c)) << "tetrahedron " << c << " died but is not listed as removed";
+    ASSERT_EQ(vertices_of(t, c), before[c]) << "tetrahedron " << c << " changed but is not listed";
+  }
+  EXPECT_EQ(untouched + created.size(), t.number_of_tets());
+
+  if (status != InsertStatus::inserted) return;
+  // Same tetrahedra as before (as vertex sets): the star kept its
+  // combinatorics, and an interior vertex's move is then done in place, the
+  // star being both lists.
+  if (quad_set(t) == quads_before) {
+    ++counts.kept_combinatorics;
+    if (!hull_vertex) {
+      const std::set<TetId> star_set(star.begin(), star.end());
+      EXPECT_EQ(removed, star_set) << "vertex " << v;
+      EXPECT_EQ(created, star_set) << "vertex " << v;
+    }
+  } else {
+    ++counts.changed_combinatorics;
+  }
+}
+
+// A random vertex that is still active.
+VertexId random_active(const Triangulation& t, std::mt19937_64& rng, size_t n) {
+  while (true) {
+    const VertexId v = VertexId(rng() % n);
+    if (t.is_active(v)) return v;
+  }
+}
+
+Triangulation build(const std::vector<Vec3>& pts, const std::vector<double>& weights) {
+  Triangulation t;
+  t.insert_bulk(pts, weights, 1, Triangulation::BulkIds::input);
+  return t;
+}
+
+constexpr size_t kPoints = 150;
+
+TEST(MoveLists, TinyMovesKeepTheStarAndListIt) {
+  Triangulation t = build(random_cube(kPoints, 5), {});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1e-6, 1e-6);
+  MoveCounts counts;
+  for (int k = 0; k < 150; ++k) {
+    const VertexId v = random_active(t, rng, kPoints);
+    move_and_check(t, v, t.point(v) + Vec3{u(rng), u(rng), u(rng)}, 0.0, counts);
+    if (HasFatalFailure()) return;
+  }
+  // Nearly all of them keep the combinatorics.
+  EXPECT_GT(counts.kept_combinatorics, 120u);
+}
+
+TEST(MoveLists, SmallMovesUnweighted) {
+  Triangulation t = build(random_cube(kPoints, 6), {});
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  MoveCounts counts;
+  for (int k = 0; k < 200; ++k) {
+    const VertexId v = random_active(t, rng, kPoints);
+    move_and_check(t, v, t.point(v) + Vec3{u(rng), u(rng), u(rng)}, 0.0, counts);
+    if (HasFatalFailure()) return;
+  }
+  // Both kinds occur.
+  EXPECT_GT(counts.kept_combinatorics, 0u);
+  EXPECT_GT(counts.changed_combinatorics, 0u);
+  EXPECT_EQ(counts.hidden, 0u);
+}
+
+TEST(MoveLists, LargeMovesUnweighted) {
+  Triangulation t = build(random_cube(kPoints, 7), {});
+  std::mt19937_64 rng(13);
+  // Anywhere in and around the cube: vertices join and leave the hull.
+  std::uniform_real_distribution<double> u(-0.3, 1.3);
+  MoveCounts counts;
+  for (int k = 0; k < 150; ++k) {
+    const VertexId v = random_active(t, rng, kPoints);
+    move_and_check(t, v, {u(rng), u(rng), u(rng)}, 0.0, counts);
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(counts.changed_combinatorics, 140u);
+}
+
+std::vector<double> random_weights(size_t n, double max, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, max);
+  std::vector<double> w(n);
+  for (double& x : w) x = u(rng);
+  return w;
+}
+
+// Weights up to 1e-4: the points are about 0.19 apart, so that no weight
+// hides a point (a point must come within about 0.01 of a heavier one).
+constexpr double kMaxWeight = 1e-4;
+
+TEST(MoveLists, SmallMovesWeighted) {
+  Triangulation t = build(random_cube(kPoints, 8), random_weights(kPoints, kMaxWeight, 1));
+  ASSERT_TRUE(t.is_weighted());
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(-0.02, 0.02), w(0.0, kMaxWeight);
+  MoveCounts counts;
+  for (int k = 0; k < 200; ++k) {
+    const VertexId v = random_active(t, rng, kPoints);
+    move_and_check(t, v, t.point(v) + Vec3{u(rng), u(rng), u(rng)}, w(rng), counts);
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(counts.kept_combinatorics, 0u);
+  EXPECT_GT(counts.changed_combinatorics, 0u);
+}
+
+TEST(MoveLists, WeightChangesOnly) {
+  // The exuder's move: the point stays, the weight grows (from zero: the
+  // triangulation becomes weighted on the first one).
+  Triangulation t = build(random_cube(kPoints, 9), {});
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> w(0.0, 4 * kMaxWeight);
+  MoveCounts counts;
+  for (int k = 0; k < 150; ++k) {
+    const VertexId v = random_active(t, rng, kPoints);
+    move_and_check(t, v, t.point(v), w(rng), counts);
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_TRUE(t.is_weighted());
+  EXPECT_GT(counts.kept_combinatorics, 0u);
+  EXPECT_GT(counts.changed_combinatorics, 0u);
+}
+
+TEST(MoveLists, LargeMovesWeighted) {
+  Triangulation t = build(random_cube(kPoints, 10), random_weights(kPoints, kMaxWeight, 2));
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(-0.3, 1.3), w(0.0, kMaxWeight);
+  MoveCounts counts;
+  for (int k = 0; k < 150; ++k) {
+    const VertexId v = random_active(t, rng, kPoints);
+    move_and_check(t, v, {u(rng), u(rng), u(rng)}, w(rng), counts);
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(counts.changed_combinatorics, 140u);
+}
+
+// Moves v away and back: the same tetrahedra (as vertex sets) as before.
+void expect_move_back_restores(Triangulation& t, VertexId v, const Vec3& p, double w) {
+  const auto quads = quad_set(t);
+  const size_t vertices = t.number_of_vertices();
+  const Vec3 home = t.point(v);
+  const double home_weight = t.weight(v);
+  MoveCounts counts;
+  move_and_check(t, v, p, w, counts);
+  if (::testing::Test::HasFatalFailure()) return;
+  ASSERT_TRUE(t.is_active(v)) << "vertex " << v << " got hidden";
+  ASSERT_EQ(t.number_of_vertices(), vertices) << "the move hid other vertices";
+  move_and_check(t, v, home, home_weight, counts);
+  if (::testing::Test::HasFatalFailure()) return;
+  EXPECT_EQ(quad_set(t), quads) << "vertex " << v;
+}
+
+TEST(MoveLists, MovingBackRestoresTheTetrahedra) {
+  for (bool weighted : {false, true}) {
+    Triangulation t =
+        build(random_cube(kPoints, 17),
+              weighted ? random_weights(kPoints, kMaxWeight, 3) : std::vector<double>{});
+    std::mt19937_64 rng(18);
+    std::uniform_real_distribution<double> small(-0.02, 0.02), large(-0.3, 1.3), w(0.0, kMaxWeight);
+    for (int k = 0; k < 60; ++k) {
+      const VertexId v = random_active(t, rng, kPoints);
+      const Vec3 p = k % 2 ? t.point(v) + Vec3{small(rng), small(rng), small(rng)}
+                           : Vec3{large(rng), large(rng), large(rng)};
+      expect_move_back_restores(t, v, p, weighted ? w(rng) : 0.0);
+      if (HasFatalFailure()) return;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tessa::triangulation
