@@ -20,6 +20,7 @@
 #include "geometry/predicates.hpp"
 #include "optimize/optimizers.hpp"
 #include "optimize/run_clock.hpp"
+#include "optimize/slivers.hpp"
 
 namespace tessa::optimize {
 
@@ -27,13 +28,6 @@ namespace {
 
 constexpr double kMaxWeightRatio = 0.3;  // of the squared shortest edge
 constexpr double kAutoBound = 30.0;      // sliver_bound 0: tetrahedra below this are worked on
-
-struct Sliver {
-  double angle;
-  TetId t;
-  uint32_t version;
-  bool operator>(const Sliver& o) const { return angle > o.angle || (angle == o.angle && t > o.t); }
-};
 
 class Exuder {
  public:
@@ -199,12 +193,8 @@ OptimizerReport exude(Mover& m, const ExuderOptions& o, const ProgressCallback& 
   const double bound = o.sliver_bound > 0 ? o.sliver_bound : kAutoBound;
   const auto& tri = m.tri();
   Exuder E(m);
-  std::priority_queue<Sliver, std::vector<Sliver>, std::greater<>> queue;
-  tri.for_each_finite_tet([&](TetId t) {
-    if (!m.in_mesh(t)) return;
-    const double a = m.angle(t);
-    if (a < bound) queue.push({a, t, m.complex().version(t)});
-  });
+  SliverQueue queue(m);
+  queue.offer_all(bound);
   rep.iterations = 1;
   rep.stop = OptimizeStop::bound_reached;
   bool stopped = false;
@@ -214,16 +204,11 @@ OptimizerReport exude(Mover& m, const ExuderOptions& o, const ProgressCallback& 
       stopped = true;
       break;
     }
-    const Sliver s = queue.top();
-    queue.pop();
-    if (!tri.is_tet(s.t) || m.complex().version(s.t) != s.version) continue;
+    const Sliver s = queue.pop();
+    if (!queue.current(s)) continue;
     if (E.improve(s.t)) {
       ++rep.moves;
-      for (TetId c : m.last_created())
-        if (!tri.is_infinite(c) && m.in_mesh(c)) {
-          const double a = m.angle(c);
-          if (a < bound) queue.push({a, c, m.complex().version(c)});
-        }
+      queue.offer_created(bound);
     } else {
       failures = true;
     }

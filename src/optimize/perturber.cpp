@@ -15,6 +15,7 @@
 
 #include "optimize/optimizers.hpp"
 #include "optimize/run_clock.hpp"
+#include "optimize/slivers.hpp"
 #include "tessa/error.hpp"
 
 namespace tessa::optimize {
@@ -24,13 +25,6 @@ namespace {
 constexpr double kAutoStep = 1.0;  // degrees the automatic bound rises by per pass
 constexpr double kAutoMax = 40.0;  // the automatic bound stops here
 constexpr int kMaxPasses = 8;      // passes at one bound
-
-struct Sliver {
-  double angle;
-  TetId t;
-  uint32_t version;
-  bool operator>(const Sliver& o) const { return angle > o.angle || (angle == o.angle && t > o.t); }
-};
 
 class Perturber {
  public:
@@ -205,12 +199,8 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
   for (;;) {
     ++rep.iterations;
     ++passes_at_bound;
-    std::priority_queue<Sliver, std::vector<Sliver>, std::greater<>> queue;
-    tri.for_each_finite_tet([&](TetId t) {
-      if (!m.in_mesh(t)) return;
-      const double a = m.angle(t);
-      if (a < bound) queue.push({a, t, m.complex().version(t)});
-    });
+    SliverQueue queue(m);
+    queue.offer_all(bound);
     if (queue.empty()) {
       if (!automatic || bound >= kAutoMax) {
         rep.stop = OptimizeStop::bound_reached;
@@ -228,21 +218,16 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
         stopped = true;
         break;
       }
-      const Sliver s = queue.top();
-      queue.pop();
-      if (!tri.is_tet(s.t) || m.complex().version(s.t) != s.version) continue;
+      const Sliver s = queue.pop();
+      if (!queue.current(s)) continue;
       if (!may_retry(s.t, s.version)) continue;
       if (P.improve(s.t)) {
         ++kept;
         ++kept_total;
-        for (TetId c : m.last_created()) {
+        for (TetId c : m.last_created())
           for (int i = 0; i < 4; ++i)
             if (tri.vertex(c, i) < changed.size()) changed[tri.vertex(c, i)] = kept_total;
-          if (!tri.is_infinite(c) && m.in_mesh(c)) {
-            const double a = m.angle(c);
-            if (a < bound) queue.push({a, c, m.complex().version(c)});
-          }
-        }
+        queue.offer_created(bound);
       } else {
         if (failed.size() <= s.t) failed.resize(tri.tet_capacity());
         failed[s.t] = {s.version, kept_total};

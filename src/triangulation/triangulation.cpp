@@ -1075,8 +1075,14 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   S.journal_p = points_[v];
   S.journal_w = weight(v);
   S.journal_valid = true;
-  if (move_in_place(v, p, w)) return InsertStatus::inserted;
-  if (move_by_recone(v, p, w)) return InsertStatus::inserted;
+  // The two local paths need v inside the hull (no infinite tetrahedron in
+  // its star); they share the star.
+  S.star.clear();
+  incident_tets(v, S.star);
+  const bool on_hull =
+      std::any_of(S.star.begin(), S.star.end(), [&](TetId t) { return is_infinite(t); });
+  if (!on_hull && (move_in_place(v, p, w) || move_by_recone(v, p, w)))
+    return InsertStatus::inserted;
 
   // The star changes: remove, then insert at the new place. The lists of
   // deleted and created tetrahedra cover both steps: deleted = the old star
@@ -1217,11 +1223,7 @@ bool Triangulation::conflict_with(const VertexId q[4], VertexId x) const {
 // optimizers' moves (short steps, growing weights) pass, and skip the
 // removal's link triangulation.
 bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
-  Scratch& S = *scratch_;
-  S.star.clear();
-  incident_tets(v, S.star);
-  for (TetId t : S.star)
-    if (is_infinite(t)) return false;
+  Scratch& S = *scratch_;  // S.star: v's star, without infinite tetrahedra
   const Vec3 old_p = points_[v];
   const double old_w = weight(v);
   points_[v] = p;
@@ -1325,11 +1327,7 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
 // point changes, and the star is both the deleted and the created set. Hull
 // vertices take the general path.
 bool Triangulation::move_in_place(VertexId v, const Vec3& p, double w) {
-  Scratch& S = *scratch_;
-  S.star.clear();
-  incident_tets(v, S.star);
-  for (TetId t : S.star)
-    if (is_infinite(t)) return false;
+  Scratch& S = *scratch_;  // S.star: v's star, without infinite tetrahedra
   const Vec3 old_p = points_[v];
   const double old_w = weight(v);
   points_[v] = p;
