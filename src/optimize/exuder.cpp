@@ -14,6 +14,7 @@
 // to date and undoes the change when it is not an improvement).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <queue>
 
 #include "geometry/constructions.hpp"
@@ -45,6 +46,7 @@ class Exuder {
     int label;           // subdomain of the star tetrahedron on this facet (predicted)
     bool alive;
     bool visible;  // (a, b, c, v) positive, or through the ghost
+    double angle;  // of the cone tetrahedron (a, b, c, v): v does not move
   };
   double critical_weight(TetId o, const Vec3& p) const;
   double evaluate(const Vec3& p, double w, double beat) const;
@@ -54,6 +56,11 @@ class Exuder {
   const triangulation::Triangulation& tri_;
   std::vector<BFacet> facets_;
   std::vector<TetId> pre_;
+  // A vertex whose pumping found nothing is not tried again until a kept
+  // change touches it: per vertex the count of kept changes at its last
+  // change and at its last fruitless try (the answer would be the same).
+  std::vector<size_t> changed_, fruitless_;
+  size_t kept_ = 0;
 };
 
 double Exuder::critical_weight(TetId o, const Vec3& p) const {
@@ -75,10 +82,10 @@ double Exuder::evaluate(const Vec3& p, double w, double beat) const {
   double m = 180;
   for (const BFacet& f : facets_) {
     if (!f.alive || f.label < 0) continue;
-    const Vec3 &a = tri_.point(f.a), &b = tri_.point(f.b), &c = tri_.point(f.c);
-    const double angle = fast_min_dihedral(a, b, c, p);
+    const double angle = f.angle;
     if (angle >= m) continue;
     if (f.label == 0) {
+      const Vec3 &a = tri_.point(f.a), &b = tri_.point(f.b), &c = tri_.point(f.c);
       const auto z = geometry::weighted_circumcenter(a, tri_.weight(f.a), b, tri_.weight(f.b), c,
                                                      tri_.weight(f.c), p, w, 0x1p-24);
       if (!z || m_.domain().subdomain(*z) <= 0) continue;
@@ -105,7 +112,7 @@ bool Exuder::best_weight(VertexId v, double current, double& weight, double& pre
     const TetId o = tri_.neighbor(t, iv);
     const auto& k = triangulation::kFacet[iv];
     facets_.push_back({tri_.vertex(t, k[0]), tri_.vertex(t, k[1]), tri_.vertex(t, k[2]), o, t,
-                       m_.complex().label(t), true, true});
+                       m_.complex().label(t), true, true, tri_.is_infinite(t) ? 0.0 : m_.angle(t)});
     if (!tri_.is_infinite(o)) events.push({critical_weight(o, p), o});
   }
   // Tetrahedra with nearly equal critical weights (the cospherical points of
@@ -142,10 +149,16 @@ bool Exuder::best_weight(VertexId v, double current, double& weight, double& pre
       const bool visible =
           ghost || geometry::orient3d(tri_.point(a), tri_.point(b), tri_.point(cc), p) > 0;
       invisible += !visible;
-      facets_.push_back({a, b, cc, n, o, lo, true, visible});
+      const double angle =
+          lo < 0 ? 0 : fast_min_dihedral(tri_.point(a), tri_.point(b), tri_.point(cc), p);
+      facets_.push_back({a, b, cc, n, o, lo, true, visible, angle});
       if (!tri_.is_infinite(n)) events.push({critical_weight(n, p), n});
     }
     if (invisible) continue;
+    // Entries for tetrahedra already in the prestar (a tetrahedron is queued
+    // once per facet it shows) are stale: the interval ends at the next
+    // live event.
+    while (!events.empty() && in_prestar(events.top().second)) events.pop();
     const double low = std::max(c, w0);
     const double next = events.empty() ? w_max : std::min(events.top().first, w_max);
     if (!(next > low)) continue;  // an empty interval
@@ -167,18 +180,33 @@ bool Exuder::improve(TetId t) {
     double before;
   };
   std::vector<Option> opts;
+  if (changed_.size() < tri_.vertex_capacity()) {
+    changed_.resize(tri_.vertex_capacity(), 0);
+    fruitless_.resize(tri_.vertex_capacity(), SIZE_MAX);
+  }
   for (int i = 0; i < 4; ++i) {
     const VertexId v = tri_.vertex(t, i);
+    if (fruitless_[v] != SIZE_MAX && fruitless_[v] >= changed_[v]) continue;
     const double before = m_.star_min(v);
     double w = 0, pred = 0;
-    const bool got = best_weight(v, before, w, pred);
-    if (got) opts.push_back({pred, w, v, before});
+    if (best_weight(v, before, w, pred))
+      opts.push_back({pred, w, v, before});
+    else
+      fruitless_[v] = kept_;
   }
   std::sort(opts.begin(), opts.end(), [](const Option& a, const Option& b) {
     return a.predicted > b.predicted || (a.predicted == b.predicted && a.v < b.v);
   });
-  for (const Option& o : opts)
-    if (m_.try_move(o.v, tri_.point(o.v), o.weight, o.before)) return true;
+  for (const Option& o : opts) {
+    if (m_.try_move(o.v, tri_.point(o.v), o.weight, o.before)) {
+      ++kept_;
+      for (TetId c : m_.last_created())
+        for (int i = 0; i < 4; ++i)
+          if (tri_.vertex(c, i) < changed_.size()) changed_[tri_.vertex(c, i)] = kept_;
+      return true;
+    }
+    fruitless_[o.v] = kept_;
+  }
   return false;
 }
 
