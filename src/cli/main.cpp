@@ -178,7 +178,7 @@ void add_optimizer_options(CLI::App& cmd, OptimizerArgs& a) {
   add_sliver_options(cmd, a, "exude", "sliver exuder", a.exude, a.no_exude,
                      a.options.exude.time_limit, a.options.exude.sliver_bound,
                      "degrees in [0, 90): the exuder removes the tetrahedra whose smallest "
-                     "dihedral angle is below this (0: every one it can improve)");
+                     "dihedral angle is below this (0: 30)");
   cmd.add_flag("--no-optimize", a.none, "run no optimizer at all")->group(kOptimizerGroup);
 }
 
