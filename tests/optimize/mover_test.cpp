@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "mesher/refiner.hpp"
@@ -98,3 +99,32 @@ TEST(Mover, RefusedMoveRestoresTheComplex) {
 
 }  // namespace
 }  // namespace tessa::optimize
+
+namespace tessa {
+namespace {
+
+// A progress callback that cancels during the perturber stops it there, and
+// the exuder after it does not run.
+TEST(Optimizers, CancelledByTheProgressCallback) {
+  auto domain = make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2});
+  MeshCriteria c;
+  c.facet.angle = 30;
+  c.facet.size = 0.08;
+  c.cell.radius_edge_ratio = 2;
+  c.cell.size = 0.08;
+  MeshOptions o;
+  o.optimize.perturb.sliver_bound = 30;  // plenty of work to interrupt
+  int calls = 0;
+  o.progress = [&](const char* stage, size_t, double) {
+    return std::string(stage) != "perturb" || ++calls < 3;
+  };
+  const Mesh m = make_mesh(*domain, c, o);
+  ASSERT_EQ(m.optimization.size(), 1u);
+  EXPECT_EQ(m.optimization[0].name, "perturb");
+  EXPECT_EQ(m.optimization[0].stop, OptimizeStop::cancelled);
+  EXPECT_GE(m.optimization[0].min_dihedral_after, m.optimization[0].min_dihedral_before);
+  EXPECT_EQ(quality(m).inverted_tetrahedra, 0u);
+}
+
+}  // namespace
+}  // namespace tessa
