@@ -63,14 +63,13 @@ class Exuder {
   size_t kept_ = 0;
 };
 
+// The orthogonal sphere's centre is the one the complex keeps per
+// tetrahedron (its label point).
 double Exuder::critical_weight(TetId o, const Vec3& p) const {
-  const VertexId* q = tri_.vertices(o);
-  const auto z = geometry::weighted_circumcenter(
-      tri_.point(q[0]), tri_.weight(q[0]), tri_.point(q[1]), tri_.weight(q[1]), tri_.point(q[2]),
-      tri_.weight(q[2]), tri_.point(q[3]), tri_.weight(q[3]), 0x1p-24);
-  if (!z) return INFINITY;
-  const double W = squared_distance(*z, tri_.point(q[0])) - tri_.weight(q[0]);
-  return squared_distance(p, *z) - W;
+  const Vec3& z = m_.complex().label_point(o);
+  const VertexId a = tri_.vertex(o, 0);
+  const double W = squared_distance(z, tri_.point(a)) - tri_.weight(a);
+  return squared_distance(p, z) - W;
 }
 
 // Smallest angle of the cone from (p, w) over the boundary, stopping as soon

@@ -83,8 +83,7 @@ Vec3 lloyd_target(const Mover& m, VertexId v, bool& ok, std::vector<TetId>& ring
   Vec3 sum{0, 0, 0};
   double volume = 0;
   seen.clear();
-  const std::vector<TetId> star = m.star(v);  // copy: tets_around_edge does not touch it
-  for (TetId t : star) {
+  for (TetId t : m.star(v)) {
     const int iv = tri.index_of(t, v);
     for (int j = 0; j < 4; ++j) {
       const VertexId u = tri.vertex(t, j);
