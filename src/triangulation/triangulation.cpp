@@ -50,6 +50,16 @@ struct Triangulation::Scratch {
   };
   std::vector<TetId> stack;
   std::vector<Boundary> boundary;
+  // The cone tetrahedron over facet f of a cavity tetrahedron (vertices tv),
+  // with v in place of vertex f, and the outer slot across that facet.
+  void add_boundary(const VertexId* tv, int f, VertexId v, uint32_t outer) {
+    Boundary b;
+    std::memcpy(b.v, tv, sizeof b.v);
+    b.v[f] = v;
+    b.outer = outer;
+    b.f = uint8_t(f);
+    boundary.push_back(b);
+  }
   // Open-addressing table keyed by an edge (two vertex ids), valued by a packed
   // facet slot; entries are live when their stamp matches.
   struct EdgeSlot {
@@ -673,12 +683,7 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
         }
         mark[n] = kOut;
       }
-      Scratch::Boundary b;
-      std::memcpy(b.v, &tets_[8 * c], sizeof b.v);
-      b.v[f] = v;
-      b.outer = slot;
-      b.f = uint8_t(f);
-      S.boundary.push_back(b);
+      S.add_boundary(&tets_[8 * c], f, v, slot);
     }
   }
 
@@ -1251,12 +1256,7 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
         }
         mark[n] = kOut;
       }
-      Scratch::Boundary b;
-      std::memcpy(b.v, &tets_[8 * c], sizeof b.v);
-      b.v[f] = v;
-      b.outer = slot;
-      b.f = uint8_t(f);
-      S.boundary.push_back(b);
+      S.add_boundary(&tets_[8 * c], f, v, slot);
     }
   }
   // Every cone tetrahedron positive; every edge of the boundary on exactly
