@@ -19,8 +19,9 @@ enum class Manifold {
 // domain) and moves the vertices there, surface vertices projected back on
 // their surface. A vertex whose move is below freeze_bound times the length
 // of its shortest incident edge is frozen: it is not moved again unless a
-// neighbour moves. The smoother stops when every move of an iteration is
-// below `convergence` times that length, after max_iteration_number
+// neighbour moves; one whose move is refused waits for its neighbours too.
+// The smoother stops when every move it kept in an iteration is below
+// `convergence` times that length, after max_iteration_number
 // iterations, or at time_limit seconds. 0 means no limit for the last two; a
 // smoother given neither stops by convergence alone, and at most after 1000
 // iterations.
