@@ -158,16 +158,26 @@ void Refiner::update_after_insertion(VertexId v) {
   }
 }
 
-void Refiner::update_after_move() {
+void Refiner::relabel_after_move() {
   grow_arrays();
-  // Every deleted slot first drops its facets (from both sides: the outer
-  // side is rewritten below from the created side), so that a reused slot
-  // starts clean.
+  // Every deleted slot first drops its facets (from its own side: the outer
+  // side is rewritten by refacet_after_move from the created side), so that a
+  // reused slot starts clean; what it had is kept for restore_after_undo.
+  saved_.clear();
   for (TetId t : tri_.last_removed_tets()) {
+    Saved& s = saved_.emplace_back();
+    s.slot = t;
+    s.data = tets_[t];
     for (int f = 0; f < 4; ++f)
-      if (tets_[t].rmask >> f & 1) facet_info_.erase(4 * t + uint32_t(f));
+      if (tets_[t].rmask >> f & 1) {
+        s.facet[f] = *facet_info_.find(4 * t + uint32_t(f));
+        facet_info_.erase(4 * t + uint32_t(f));
+      }
     tets_[t].rmask = 0;
   }
+  std::sort(saved_.begin(), saved_.end(),
+            [](const Saved& a, const Saved& b) { return a.slot < b.slot; });
+  saved_valid_ = true;
   std::vector<TetId>& created = created_sorted_;
   created.assign(tri_.last_created_tets().begin(), tri_.last_created_tets().end());
   std::sort(created.begin(), created.end());
@@ -176,6 +186,36 @@ void Refiner::update_after_move() {
     tets_[t].rmask = 0;
     update_tet(t);
   }
+}
+
+void Refiner::restore_after_undo() {
+  if (!saved_valid_)
+    throw InternalError("mesher: restore_after_undo without a relabelled move to restore");
+  saved_valid_ = false;
+  grow_arrays();
+  // The move's tetrahedra are gone (they had no facets yet); the old ones
+  // come back in the slots the undo gave them.
+  for (TetId t : tri_.last_removed_tets()) tets_[t].rmask = 0;
+  const auto created = tri_.last_created_tets();
+  const auto origin = tri_.last_undo_origins();
+  for (size_t i = 0; i < created.size(); ++i) {
+    const TetId t = created[i];
+    const auto it = std::lower_bound(saved_.begin(), saved_.end(), origin[i],
+                                     [](const Saved& s, TetId o) { return s.slot < o; });
+    if (it == saved_.end() || it->slot != origin[i])
+      throw InternalError("mesher: restore_after_undo found no record of slot " +
+                          std::to_string(origin[i]));
+    const uint32_t version = std::max(tets_[t].version, it->data.version) + 1;
+    tets_[t] = it->data;
+    tets_[t].version = version;
+    for (int f = 0; f < 4; ++f)
+      if (it->data.rmask >> f & 1) facet_info_.set(4 * t + uint32_t(f), it->facet[f]);
+  }
+}
+
+void Refiner::refacet_after_move() {
+  saved_valid_ = false;
+  const std::vector<TetId>& created = created_sorted_;
   // A facet between two created tetrahedra once (from the lower id); one
   // between a created and an old tetrahedron from the created side.
   for (TetId t : created)

@@ -58,7 +58,21 @@ class Refiner {
   // tetrahedra it created, the facets of their boundary and inside. No
   // refinement queue is fed while `queueing` is off.
   Triangulation& mutable_triangulation() { return tri_; }
-  void update_after_move();
+  void update_after_move() {
+    relabel_after_move();
+    refacet_after_move();
+  }
+  // The two halves of update_after_move. relabel_after_move drops the facets
+  // of the deleted tetrahedra and labels the created ones (keeping what the
+  // deleted ones had); refacet_after_move then computes the facets of the
+  // created tetrahedra. A move refused between the two (on the labels alone)
+  // is undone with Triangulation::undo_move and restore_after_undo(), which
+  // gives the restored tetrahedra back what they had, without the oracle.
+  // After refacet_after_move an undo needs update_after_move instead (the
+  // facets on the region's boundary were rewritten).
+  void relabel_after_move();
+  void refacet_after_move();
+  void restore_after_undo();
   void set_queueing(bool on) { queueing_ = on; }
   const Domain& domain() const { return domain_; }
   // Subdomain of t (0 outside, -1 infinite) and the point that decided it.
@@ -163,6 +177,15 @@ class Refiner {
   std::vector<Label> labels_;
   int subdomain(const Vec3& p);
   std::vector<TetId> created_sorted_;  // scratch of update_after_move
+  // What relabel_after_move found in the deleted slots, by slot, for
+  // restore_after_undo.
+  struct Saved {
+    TetId slot;
+    TetData data;
+    FacetInfo facet[4];
+  };
+  std::vector<Saved> saved_;
+  bool saved_valid_ = false;
 };
 
 }  // namespace tessa::mesher

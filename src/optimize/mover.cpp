@@ -189,7 +189,7 @@ void Mover::apply(VertexId v, const Vec3& p, double w) {
   if (status != triangulation::InsertStatus::inserted)
     throw InternalError("optimizer: vertex " + std::to_string(v) +
                         " left the triangulation when moved (hidden or duplicate)");
-  r_.update_after_move();
+  r_.relabel_after_move();
 }
 
 double Mover::created_min() const {
@@ -244,11 +244,22 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
                      double* created_min_out) {
   ++attempts_;
   if (r_.vertex_dimension(v) == 3 && domain_.subdomain(p) != r_.vertex_index(v)) return false;
+  // The angles need the labels only: a move they refuse is undone before the
+  // facets are computed (most refusals), and restoring the labels costs no
+  // oracle call.
   apply(v, p, w);
   const double m = created_min();
   if (created_min_out) *created_min_out = m;
   const bool good = allow_equal ? m >= must_beat : m > must_beat;
-  if (good && region_sound(v)) return true;
+  if (!good) {
+    ++undone_;
+    tri_.undo_move();
+    star_of_ = kNoVertex;
+    r_.restore_after_undo();
+    return false;
+  }
+  r_.refacet_after_move();
+  if (region_sound(v)) return true;
   ++undone_;
   tri_.undo_move();
   star_of_ = kNoVertex;

@@ -179,6 +179,7 @@ void Triangulation::clear() {
   pending_.clear();
   cavity_.clear();
   created_.clear();
+  undo_origins_.clear();
   dimension_ = -1;
   weighted_ = false;
   n_candidates_ = 0;
@@ -1152,6 +1153,7 @@ void Triangulation::undo_move() {
   if (weighted_) weights_[v] = S.journal_w;
   if (S.journal.empty()) {  // an in-place move: the star is unchanged
     std::swap(cavity_, created_);
+    undo_origins_.assign(created_.begin(), created_.end());
     return;
   }
   // The tetrahedra of the move go; the old ones come back in free slots,
@@ -1204,6 +1206,8 @@ void Triangulation::undo_move() {
     tets_[slot_index(outer)] = a;
   }
   cavity_.assign(gone.begin(), gone.end());
+  undo_origins_.clear();
+  for (const auto& r : S.journal) undo_origins_.push_back(r.slot);
   last_tet_ = created_.front();
 }
 

@@ -144,8 +144,11 @@ class Triangulation {
   // Undoes the last move, which must have returned inserted and been the last
   // change: the same triangulation as before it (possibly in other slots),
   // without recomputing anything; the lists of deleted and created
-  // tetrahedra then describe the undo. Throws InternalError otherwise.
+  // tetrahedra then describe the undo, and last_undo_origins()[i] is the slot
+  // that last_created_tets()[i] had before the move. Throws InternalError
+  // otherwise.
   void undo_move();
+  std::span<const TetId> last_undo_origins() const { return undo_origins_; }
 
   // Removes everything.
   void clear();
@@ -307,6 +310,7 @@ class Triangulation {
 
   std::vector<VertexId> pending_;  // points waiting for the triangulation to be 3D
   std::vector<TetId> cavity_, created_;
+  std::vector<TetId> undo_origins_;  // see last_undo_origins()
   std::unique_ptr<Scratch> scratch_;
 
   int dimension_ = -1;
