@@ -4,6 +4,7 @@
 #include "domain/labeled_domain.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -299,12 +300,35 @@ Bbox LabeledDomain::bbox() const {
   return {sphere_.center - r, sphere_.center + r};
 }
 
-int LabeledDomain::subdomain(const Vec3& p) const {
-  if (std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z)) {
-    throw DomainError("subdomain query at a NaN point " + format_point(p));
+namespace {
+
+double checked_value(const ImplicitFunction& f, const Vec3& p, int index, int count) {
+  const double value = f(p);
+  if (std::isnan(value)) {
+    std::string which = "implicit function";
+    if (count > 1) which += " " + std::to_string(index + 1) + " of " + std::to_string(count);
+    throw DomainError(which + " returned NaN at " + format_point(p));
   }
-  if (!(squared_distance(p, sphere_.center) <= sphere_.radius * sphere_.radius)) return 0;
-  const int label = label_(p);
+  return value;
+}
+
+}  // namespace
+
+LabeledDomain::LabeledDomain(FunctionLabels functions, BoundingSphere sphere, double relative_error,
+                             int max_label)
+    : LabeledDomain(LabelingFunction([](const Vec3&) { return 0; }), sphere, relative_error,
+                    max_label) {
+  if (functions.functions.empty() || functions.functions.size() > 64)
+    throw DomainError("a function domain takes 1 to 64 functions, not " +
+                      std::to_string(functions.functions.size()));
+  for (std::size_t i = 0; i < functions.functions.size(); ++i)
+    if (!functions.functions[i])
+      throw DomainError("implicit function " + std::to_string(i + 1) + " is empty");
+  if (!functions.label) throw DomainError("the labeling of the sign vectors is empty");
+  functions_ = std::move(functions);
+}
+
+int LabeledDomain::checked(int label, const Vec3& p) const {
   if (label < 0 || label > max_label_) {
     throw DomainError("label " + std::to_string(label) + " at " + format_point(p) +
                       " is not in 0.." + std::to_string(max_label_));
@@ -312,29 +336,148 @@ int LabeledDomain::subdomain(const Vec3& p) const {
   return label;
 }
 
+int LabeledDomain::label_and_values(const Vec3& p, double* values, std::uint64_t& mask) const {
+  mask = 0;
+  const int count = static_cast<int>(functions_.functions.size());
+  for (int i = 0; i < count; ++i) {
+    values[i] = checked_value(functions_.functions[i], p, i, count);
+    if (values[i] < 0.0) mask |= std::uint64_t{1} << i;
+  }
+  if (functions_.mask_is_label) return static_cast<int>(mask);
+  return checked(functions_.label(mask), p);
+}
+
+int LabeledDomain::subdomain(const Vec3& p) const {
+  if (std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z)) {
+    throw DomainError("subdomain query at a NaN point " + format_point(p));
+  }
+  if (!(squared_distance(p, sphere_.center) <= sphere_.radius * sphere_.radius)) return 0;
+  if (!functions_.label) return checked(label_(p), p);
+  const auto& fs = functions_.functions;
+  const int count = static_cast<int>(fs.size());
+  std::uint64_t mask = 0;
+  for (int i = 0; i < count; ++i)
+    if (checked_value(fs[i], p, i, count) < 0.0) mask |= std::uint64_t{1} << i;
+  if (functions_.mask_is_label) return static_cast<int>(mask);  // below 2^16 by construction
+  return checked(functions_.label(mask), p);
+}
+
 std::optional<SurfacePoint> LabeledDomain::intersect(const Vec3& a, const Vec3& b) const {
   if (!is_finite(a) || !is_finite(b)) {
     throw DomainError("segment query with a non-finite endpoint " + format_point(a) + " - " +
                       format_point(b));
   }
-  const int label_a = subdomain(a);
-  int label_b = subdomain(b);
-  if (label_a == label_b) return std::nullopt;
-  // Invariant: label(p) == label_a != label(q) == label_b.
-  Vec3 p = a, q = b;
   const double bound2 = error_bound_ * error_bound_;
-  while (squared_distance(p, q) >= bound2) {
-    const Vec3 m = 0.5 * (p + q);
-    if (m == p || m == q) break;  // no double strictly between: as short as it gets
-    const int label_m = subdomain(m);
-    if (label_m == label_a) {
-      p = m;
-    } else {
-      q = m;
-      label_b = label_m;
+  if (!functions_.label) {
+    const int label_a = subdomain(a);
+    int label_b = subdomain(b);
+    if (label_a == label_b) return std::nullopt;
+    // Invariant: label(p) == label_a != label(q) == label_b.
+    Vec3 p = a, q = b;
+    while (squared_distance(p, q) >= bound2) {
+      const Vec3 m = 0.5 * (p + q);
+      if (m == p || m == q) break;  // no double strictly between: as short as it gets
+      const int label_m = subdomain(m);
+      if (label_m == label_a) {
+        p = m;
+      } else {
+        q = m;
+        label_b = label_m;
+      }
     }
+    return SurfacePoint{0.5 * (p + q), patch_index(label_a, label_b)};
   }
-  return SurfacePoint{0.5 * (p + q), patch_index(label_a, label_b)};
+
+  // An end of the bracket: its parameter on [a, b], label, sign mask and
+  // function values (`inside` false beyond the sphere, where there are none).
+  struct End {
+    double t;
+    int label;
+    bool inside;
+    std::uint64_t mask;
+    double values[64];
+  };
+  const double r2 = sphere_.radius * sphere_.radius;
+  const bool one_function = functions_.functions.size() == 1 && functions_.mask_is_label;
+  auto evaluate = [&](End& e, double t) {
+    const Vec3 x = t == 1.0 ? b : a + t * (b - a);
+    e.t = t;
+    e.inside = squared_distance(x, sphere_.center) <= r2;
+    e.mask = 0;
+    if (!e.inside) {
+      e.label = 0;
+    } else if (one_function) {  // the implicit domain: label 1 inside
+      e.values[0] = checked_value(functions_.functions[0], x, 0, 1);
+      e.mask = e.values[0] < 0.0 ? 1 : 0;
+      e.label = static_cast<int>(e.mask);
+    } else {
+      e.label = label_and_values(x, e.values, e.mask);
+    }
+  };
+  // ends[0] = p (label_a), ends[1] = q; evaluations go to *spare, which then
+  // swaps with the end it replaces.
+  End storage[3];
+  End* ends[2] = {&storage[0], &storage[1]};
+  End* spare = &storage[2];
+  evaluate(*ends[0], 0.0);
+  evaluate(*ends[1], 1.0);
+  const int label_a = ends[0]->label;
+  if (label_a == ends[1]->label) return std::nullopt;
+  const double length = std::sqrt(squared_distance(a, b));
+  // The cut stays this far (as a parameter) from both ends: half a bound.
+  const double margin = length > 0 ? 0.5 * error_bound_ / length : 0.5;
+  double scale[2] = {1.0, 1.0};  // the factors of the two ends' values
+  int last_kept = -1;
+  int function = -1;  // the function the factors belong to
+  // Widths of the last three brackets: a bracket not at most half as wide as
+  // the one three steps before is halved instead (false position can creep),
+  // so that at most about four times as many steps as bisection's are taken.
+  double before[3] = {2.0, 2.0, 2.0};
+  while ((ends[1]->t - ends[0]->t) * length >= error_bound_) {
+    const double tp = ends[0]->t, tq = ends[1]->t;
+    double s = 0.5;
+    const std::uint64_t differ = ends[0]->mask ^ ends[1]->mask;
+    const bool creeping = tq - tp > 0.5 * before[0];
+    before[0] = before[1];
+    before[1] = before[2];
+    before[2] = tq - tp;
+    if (!creeping && ends[0]->inside && ends[1]->inside && differ) {
+      const int j = std::countr_zero(differ);
+      if (j != function) {
+        function = j;
+        scale[0] = scale[1] = 1.0;
+      }
+      const double fp = scale[0] * ends[0]->values[j], fq = scale[1] * ends[1]->values[j];
+      s = fp / (fp - fq);  // opposite signs (one may be 0): in [0, 1]
+      if (!(s >= 0.0 && s <= 1.0)) s = 0.5;
+    }
+    const double width = tq - tp;
+    const double m = std::min(0.5, margin / width);
+    s = std::clamp(s, m, 1.0 - m);
+    const double tm = tp + s * width;
+    if (!(tm > tp && tm < tq)) break;  // no double strictly between: as short as it gets
+    End& e = *spare;
+    evaluate(e, tm);
+    const int side = e.label == label_a ? 0 : 1;
+    // The other end is kept: from the second time in a row its value is
+    // scaled down (Anderson and Bjorck's factor 1 - f(new) / f(replaced),
+    // or a half when that is not positive or there are no values).
+    const int kept = 1 - side;
+    if (kept == last_kept) {
+      double factor = 0.5;
+      if (function >= 0 && e.inside && ends[side]->inside && ends[side]->values[function] != 0.0) {
+        const double g = 1.0 - e.values[function] / ends[side]->values[function];
+        if (g > 0.0) factor = g;
+      }
+      scale[kept] *= factor;
+    }
+    last_kept = kept;
+    std::swap(ends[side], spare);
+    scale[side] = 1.0;
+  }
+  const Vec3 p = ends[0]->t == 1.0 ? b : a + ends[0]->t * (b - a);
+  const Vec3 q = ends[1]->t == 1.0 ? b : a + ends[1]->t * (b - a);
+  return SurfacePoint{0.5 * (p + q), patch_index(label_a, ends[1]->label)};
 }
 
 int LabeledDomain::patch_between(int a, int b) const {
@@ -561,37 +704,14 @@ std::vector<SurfacePoint> LabeledDomain::sample_boundary(int n, int resolution) 
 
 namespace tessa {
 
-namespace {
-
-double checked_value(const ImplicitFunction& f, const Vec3& p, int index, int count) {
-  const double value = f(p);
-  if (std::isnan(value)) {
-    std::string which = "implicit function";
-    if (count > 1) which += " " + std::to_string(index + 1) + " of " + std::to_string(count);
-    throw DomainError(which + " returned NaN at " + domain::format_point(p));
-  }
-  return value;
-}
-
-// Bit mask of the functions negative at p: bit i is set when f_i(p) < 0.
-std::uint64_t sign_mask(const std::vector<ImplicitFunction>& functions, const Vec3& p) {
-  const int count = static_cast<int>(functions.size());
-  std::uint64_t mask = 0;
-  for (int i = 0; i < count; ++i) {
-    if (checked_value(functions[i], p, i, count) < 0.0) mask |= std::uint64_t{1} << i;
-  }
-  return mask;
-}
-
-}  // namespace
-
 std::unique_ptr<Domain> make_implicit_domain(ImplicitFunction f, BoundingSphere sphere,
                                              double relative_error) {
   if (!f) throw DomainError("the implicit function is empty");
-  LabelingFunction label = [f = std::move(f)](const Vec3& p) {
-    return checked_value(f, p, 0, 1) < 0.0 ? 1 : 0;
-  };
-  return std::make_unique<domain::LabeledDomain>(std::move(label), sphere, relative_error, 1);
+  domain::FunctionLabels labels;
+  labels.functions.push_back(std::move(f));
+  labels.label = [](std::uint64_t mask) { return static_cast<int>(mask); };
+  labels.mask_is_label = true;
+  return std::make_unique<domain::LabeledDomain>(std::move(labels), sphere, relative_error, 1);
 }
 
 std::unique_ptr<Domain> make_multi_domain(std::vector<ImplicitFunction> functions,
@@ -612,10 +732,9 @@ std::unique_ptr<Domain> make_multi_domain(std::vector<ImplicitFunction> function
           std::to_string(count));
     }
     const int max_label = static_cast<int>((std::uint64_t{1} << count) - 1);
-    LabelingFunction label = [functions = std::move(functions)](const Vec3& p) {
-      return static_cast<int>(sign_mask(functions, p));
-    };
-    return std::make_unique<domain::LabeledDomain>(std::move(label), sphere, relative_error,
+    domain::FunctionLabels labels{std::move(functions),
+                                  [](std::uint64_t mask) { return static_cast<int>(mask); }, true};
+    return std::make_unique<domain::LabeledDomain>(std::move(labels), sphere, relative_error,
                                                    max_label);
   }
 
@@ -655,13 +774,12 @@ std::unique_ptr<Domain> make_multi_domain(std::vector<ImplicitFunction> function
     }
   }
   const int max_label = static_cast<int>(sign_vectors.size());
-  LabelingFunction label = [functions = std::move(functions),
-                            table = std::move(table)](const Vec3& p) {
-    const std::uint64_t mask = sign_mask(functions, p);
-    const auto it = std::lower_bound(table.begin(), table.end(), std::make_pair(mask, 0));
-    return it != table.end() && it->first == mask ? it->second : 0;
-  };
-  return std::make_unique<domain::LabeledDomain>(std::move(label), sphere, relative_error,
+  domain::FunctionLabels labels{
+      std::move(functions), [table = std::move(table)](std::uint64_t mask) {
+        const auto it = std::lower_bound(table.begin(), table.end(), std::make_pair(mask, 0));
+        return it != table.end() && it->first == mask ? it->second : 0;
+      }};
+  return std::make_unique<domain::LabeledDomain>(std::move(labels), sphere, relative_error,
                                                  max_label);
 }
 

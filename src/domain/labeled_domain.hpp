@@ -4,6 +4,8 @@
 // initial points by sampling the sphere's box on a grid.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +31,15 @@ std::pair<int, int> patch_labels(int patch);
 // back exactly; for error messages.
 std::string format_point(const Vec3& p);
 
+// A domain of implicit functions: the label of a point is a function of the
+// signs of the functions there (bit i of the mask set when f_i(p) < 0), which
+// lets intersect() find crossings from function values (see intersect).
+struct FunctionLabels {
+  std::vector<ImplicitFunction> functions;  // at most 64, none empty
+  std::function<int(std::uint64_t mask)> label;
+  bool mask_is_label = false;  // label(mask) == mask: the call is skipped
+};
+
 class LabeledDomain final : public Domain {
  public:
   // `label` returns a value in 0..max_label (max_label <= kMaxLabel) inside
@@ -37,15 +48,27 @@ class LabeledDomain final : public Domain {
   // relative error, or max_label outside 1..kMaxLabel.
   LabeledDomain(LabelingFunction label, BoundingSphere sphere, double relative_error,
                 int max_label = kMaxLabel);
+  // The same from functions and the label of their signs; a NaN value throws
+  // DomainError naming the function (of several, "i of n") and the point.
+  LabeledDomain(FunctionLabels functions, BoundingSphere sphere, double relative_error,
+                int max_label);
 
   Bbox bbox() const override;
   // Throws DomainError for a point with a NaN coordinate and for a label out
   // of range; points outside the sphere (infinite ones included) are 0.
   int subdomain(const Vec3& p) const override;
-  // Bisection to a bracket shorter than error_bound(). The patch is the one
-  // between the labels at the final bracket's ends, which differ from the
-  // endpoints' labels when the segment crosses a third subdomain. Throws
-  // DomainError for a non-finite endpoint.
+  // Shrinks a bracket [p, q] of the segment, label(p) = label(a) !=
+  // label(q), until it is shorter than error_bound(), and returns its
+  // midpoint. The patch is the one between the labels at the final bracket's
+  // ends, which differ from the endpoints' labels when the segment crosses a
+  // third subdomain. A labeling function's bracket is halved each step. A
+  // function domain's is cut where the segment's linear interpolation of a
+  // function whose sign differs at p and q vanishes (false position, with
+  // Anderson and Bjorck's modification: the value at an end kept twice in a
+  // row is scaled down), kept at least half an error bound away from both
+  // ends so that the last cut closes the bracket: about 7 steps where halving
+  // to a 1e-6 bound takes about 20. Throws DomainError for a non-finite
+  // endpoint.
   std::optional<SurfacePoint> intersect(const Vec3& a, const Vec3& b) const override;
   // sample_boundary(n, 64), or sample_boundary(n, 128) when that finds no
   // point or fewer than 7n/8 of them. Empty when the domain is empty or
@@ -77,7 +100,13 @@ class LabeledDomain final : public Domain {
   int max_label() const { return max_label_; }
 
  private:
+  // Label and, for a function domain inside the sphere, the functions'
+  // values (count() of them) at p.
+  int label_and_values(const Vec3& p, double* values, std::uint64_t& mask) const;
+  int checked(int label, const Vec3& p) const;
+
   LabelingFunction label_;
+  FunctionLabels functions_;  // empty for a labeling-function domain
   BoundingSphere sphere_;
   double error_bound_;
   int max_label_;

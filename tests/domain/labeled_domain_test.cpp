@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tessa/error.hpp"
 
@@ -122,6 +126,69 @@ TEST(ImplicitDomain, IntersectionsWithinErrorBound) {
       EXPECT_EQ(hit->patch, 1);
       // On the segment.
       EXPECT_NEAR(norm(hit->point - a) + norm(hit->point - b), norm(b - a), 1e-12);
+    }
+    EXPECT_GT(hits, 100);
+  }
+}
+
+// The function domains cut the bracket by false position (Anderson-Bjorck):
+// a crossing of a smooth function takes a few evaluations where halving the
+// bracket to a 1e-6 bound takes about 20 (23 with the endpoints, here).
+TEST(ImplicitDomain, FalsePositionNeedsFewEvaluations) {
+  auto calls = std::make_shared<std::atomic<long>>(0);
+  auto f = [calls](const Vec3& p) {
+    ++*calls;
+    return dot(p, p) - 1.0;
+  };
+  auto d = make_implicit_domain(f, {{0, 0, 0}, 2.0}, 1e-6);
+  std::mt19937_64 rng(11);
+  long hits = 0, spent = 0;
+  for (int t = 0; t < 2000; ++t) {
+    const Vec3 a = random_point(rng, -1.9, 1.9), b = random_point(rng, -1.9, 1.9);
+    if (squared_norm(a) > 4 || squared_norm(b) > 4) continue;  // both inside the sphere
+    const long before = *calls;
+    const auto hit = d->intersect(a, b);
+    if (!hit) continue;
+    ++hits;
+    spent += *calls - before;
+    EXPECT_LE(std::abs(norm(hit->point) - 1.0), d->error_bound());
+  }
+  ASSERT_GT(hits, 100);
+  EXPECT_LT(double(spent) / double(hits), 11.0);  // two of them at the endpoints
+}
+
+// Functions false position handles badly on its own (a triple root, a
+// saturating step, an exponential wall, a bare sign, a sphere-clipped end)
+// still give a crossing within the error bound, in a bounded number of steps.
+TEST(ImplicitDomain, HardFunctionsStayWithinTheBound) {
+  const std::vector<std::pair<const char*, ImplicitFunction>> cases = {
+      {"cubic", [](const Vec3& p) { return std::pow(norm(p) - 1.0, 3); }},
+      {"tanh", [](const Vec3& p) { return std::tanh(200 * (norm(p) - 1.0)); }},
+      {"exp", [](const Vec3& p) { return std::exp(30 * (norm(p) - 1.0)) - 1.0; }},
+      {"sign", [](const Vec3& p) { return norm(p) < 1.0 ? -1.0 : 1.0; }},
+  };
+  for (const auto& [name, f] : cases) {
+    SCOPED_TRACE(name);
+    auto calls = std::make_shared<std::atomic<long>>(0);
+    auto counted = [calls, f](const Vec3& p) {
+      ++*calls;
+      return f(p);
+    };
+    auto d = make_implicit_domain(counted, {{0, 0, 0}, 2.0}, 1e-6);
+    std::mt19937_64 rng(5);
+    int hits = 0;
+    for (int t = 0; t < 1000; ++t) {
+      // Some endpoints beyond the bounding sphere: label 0 there, no value.
+      const Vec3 a = random_point(rng, -0.9, 0.9), b = random_point(rng, -2.5, 2.5);
+      const bool crosses = (norm(a) < 1.0) != (norm(b) < 1.0);
+      const long before = *calls;
+      const auto hit = d->intersect(a, b);
+      ASSERT_EQ(hit.has_value(), crosses);
+      if (!hit) continue;
+      ++hits;
+      EXPECT_LE(*calls - before, 80);
+      // The unit ball is convex: its one crossing, wherever b is.
+      EXPECT_LE(std::abs(norm(hit->point) - 1.0), d->error_bound());
     }
     EXPECT_GT(hits, 100);
   }
@@ -277,6 +344,22 @@ TEST(MultiDomain, BracketLabelsDecideThePatch) {
       EXPECT_EQ(hi, 2);
     }
   }
+}
+
+TEST(MultiDomain, OneFunctionOutsideIsTheSubdomain) {
+  // The sign vector "+" makes the outside of the ball (within the bounding
+  // sphere) subdomain 1: a label that is not the sign mask.
+  auto d = make_multi_domain({ball({0, 0, 0}, 1.0)}, {{0, 0, 0}, 2.0}, {"+"}, 1e-6);
+  EXPECT_EQ(d->subdomain({0, 0, 0}), 0);
+  EXPECT_EQ(d->subdomain({1.5, 0, 0}), 1);
+  const auto hit = d->intersect({0, 0, 0}, {1.5, 0, 0});
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->point.x, 1.0, d->error_bound());
+  EXPECT_EQ(hit->patch, 1);
+  // Across the bounding sphere as well: 1 inside it, 0 beyond.
+  const auto out = d->intersect({1.5, 0, 0}, {3, 0, 0});
+  ASSERT_TRUE(out.has_value());
+  EXPECT_NEAR(out->point.x, 2.0, d->error_bound());
 }
 
 TEST(MultiDomain, ListedSignVectors) {
