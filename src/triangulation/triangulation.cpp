@@ -172,9 +172,10 @@ void Triangulation::clear() {
   weights_.clear();
   vertex_tet_.clear();
   vstate_.clear();
-  tets_.clear();
+  // tets_ and mark_ keep their size too: slots from 0 up are handed out
+  // again by new_tet, whose callers write every word (growing them anew
+  // filled a 1024-slot chunk per removal).
   free_tets_.clear();
-  mark_.clear();
   n_slots_ = 0;
   pending_.clear();
   cavity_.clear();
@@ -378,6 +379,8 @@ TetId Triangulation::new_tet() {
       const size_t cap = std::min<size_t>(size_t(t) + std::max<size_t>(1024, t / 32), kNoTet / 4);
       tets_.resize(8 * cap, kDeadMark);
       mark_.resize(cap, 0);
+    } else {
+      mark_[t] = 0;  // a slot used before the last clear()
     }
     ++n_slots_;
   }
@@ -967,14 +970,19 @@ void Triangulation::remove_impl(VertexId v) {
   std::vector<TetId>& seeds = S.seeds;
   seeds.clear();
   size_t matched = 0;
+  // Without a ghost in the link (v inside the hull) the hole is inside the
+  // link's hull: only finite sub tetrahedra can be on its side of a wall.
+  const bool ghost_in_link =
+      std::any_of(S.star.begin(), S.star.end(), [&](TetId t) { return is_infinite(t); });
   sub.for_each_tet([&](TetId st) {
+    if (!ghost_in_link && sub.is_infinite(st)) return;
     for (int sf = 0; sf < 4; ++sf) {
       VertexId sv[3];
       for (int j = 0; j < 3; ++j) sv[j] = to_main(sub.vertex(st, kFacet[sf][j]));
       std::array<VertexId, 3> k = {sv[0], sv[1], sv[2]};
       std::sort(k.begin(), k.end());
       for (size_t h = hash(k); table[h].slot != kNoTet; h = (h + 1) & (cap - 1)) {
-        if (table[h].k != k) continue;
+        if (table[h].k[0] != k[0] || table[h].k[1] != k[1] || table[h].k[2] != k[2]) continue;
         const TetId t = S.star[table[h].slot];
         const int f = index_of(t, v);
         VertexId fv[3];
