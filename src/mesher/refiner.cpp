@@ -213,6 +213,14 @@ void Refiner::restore_after_undo() {
   }
 }
 
+int Refiner::label_before_move(TetId t) const {
+  const auto it = std::lower_bound(saved_.begin(), saved_.end(), t,
+                                   [](const Saved& s, TetId o) { return s.slot < o; });
+  if (!saved_valid_ || it == saved_.end() || it->slot != t)
+    throw InternalError("mesher: no label before the move for slot " + std::to_string(t));
+  return it->data.label;
+}
+
 void Refiner::refacet_after_move() {
   saved_valid_ = false;
   const std::vector<TetId>& created = created_sorted_;

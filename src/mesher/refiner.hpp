@@ -73,6 +73,10 @@ class Refiner {
   void relabel_after_move();
   void refacet_after_move();
   void restore_after_undo();
+  // Between relabel_after_move and the next change: the label slot `t` had
+  // before the move (one of the deleted slots). Throws InternalError for
+  // another slot.
+  int label_before_move(TetId t) const;
   void set_queueing(bool on) { queueing_ = on; }
   const Domain& domain() const { return domain_; }
   // Subdomain of t (0 outside, -1 infinite) and the point that decided it.

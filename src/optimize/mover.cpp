@@ -240,8 +240,45 @@ bool Mover::region_sound(VertexId v) const {
   return true;
 }
 
+double Mover::exchanged_share(VertexId moved) const {
+  auto& lv = label_volume_;
+  lv.clear();
+  auto add = [&](int label, double volume) {
+    for (auto& e : lv)
+      if (e.first == label) {
+        e.second += volume;
+        return;
+      }
+    lv.push_back({label, volume});
+  };
+  auto volume = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    return dot(b - a, cross(c - a, d - a)) / 6.0;
+  };
+  const Vec3 before = tri_.point_before_move();
+  tri_.tets_before_move(old_slots_, old_vertices_);
+  double region = 0;
+  for (size_t i = 0; i < old_slots_.size(); ++i) {
+    const VertexId* q = &old_vertices_[4 * i];
+    if (q[0] == kGhost || q[1] == kGhost || q[2] == kGhost || q[3] == kGhost) continue;
+    Vec3 x[4];
+    for (int j = 0; j < 4; ++j) x[j] = q[j] == moved ? before : tri_.point(q[j]);
+    const double vol = volume(x[0], x[1], x[2], x[3]);
+    region += vol;
+    add(std::max(r_.label_before_move(old_slots_[i]), 0), -vol);
+  }
+  for (TetId t : tri_.last_created_tets()) {
+    if (tri_.is_infinite(t)) continue;
+    const VertexId* q = tri_.vertices(t);
+    add(std::max(r_.label(t), 0),
+        volume(tri_.point(q[0]), tri_.point(q[1]), tri_.point(q[2]), tri_.point(q[3])));
+  }
+  double moved_volume = 0;
+  for (const auto& e : lv) moved_volume += std::fabs(e.second);
+  return region > 0 ? 0.5 * moved_volume / region : 0.0;
+}
+
 bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool allow_equal,
-                     double* created_min_out) {
+                     double* created_min_out, double max_exchange) {
   ++attempts_;
   if (r_.vertex_dimension(v) == 3 && domain_.subdomain(p) != r_.vertex_index(v)) return false;
   // The angles need the labels only: a move they refuse is undone before the
@@ -250,7 +287,8 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
   apply(v, p, w);
   const double m = created_min();
   if (created_min_out) *created_min_out = m;
-  const bool good = allow_equal ? m >= must_beat : m > must_beat;
+  bool good = allow_equal ? m >= must_beat : m > must_beat;
+  if (good && max_exchange < INFINITY) good = exchanged_share(v) <= max_exchange;
   if (!good) {
     ++undone_;
     tri_.undo_move();

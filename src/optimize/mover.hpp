@@ -6,6 +6,7 @@
 // (the regular triangulation is unique, the oracle deterministic).
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -48,14 +49,24 @@ class Mover {
   // Smallest angle over all tetrahedra of the mesh.
   double mesh_min() const;
 
-  // Whether v may move at all (corners and curve vertices do not), and
-  // whether it moves on a surface.
-  // Surface vertices whose facets lie on more than one patch sit where
-  // surfaces meet, on a curve that is not protected yet: they stay too.
+  // Whether the smoothers may move v (corners and protected curve vertices,
+  // of dimensions 0 and 1, never move), and whether it moves on a surface.
+  // Surface vertices whose facets lie on more than one patch sit near a curve
+  // where surfaces meet, which is not protected yet: the smoothers leave them
+  // (their averaged targets drag the junction along the patch: 2-3% of a
+  // subdomain's volume on torus+sphere).
   bool movable(VertexId v) const {
     const int d = r_.vertex_dimension(v);
     return d == 3 || (d == 2 && on_one_patch(v));
   }
+  // Whether the perturber may: every surface vertex, on its own patch, those
+  // near a junction with a cap on the volume a move passes between
+  // subdomains. Without protection refinement leaves junction vertices about
+  // a tenth of the facet size off the curve, so freezing them kept no curve:
+  // on torus+sphere at sizes 0.16-0.3 letting them move raised the final
+  // minimum dihedral angle from a mean of 12.8 to 13.7 degrees (14.1 without
+  // the cap), their mean distance to the curve within 0.0005 of before.
+  bool perturbable(VertexId v) const { return r_.vertex_dimension(v) >= 2; }
   bool on_one_patch(VertexId v) const;
   bool on_surface(VertexId v) const { return r_.vertex_dimension(v) == 2; }
   // Unit normal of the surface at surface vertex v (from its facets of the
@@ -71,8 +82,12 @@ class Mover {
   // smallest angle of the mesh tetrahedra the move created is > must_beat
   // (>= when `allow_equal`). Otherwise undone. Returns whether it was kept;
   // *created_min receives the smallest angle of the created tetrahedra.
+  // With `max_exchange` finite, the move is also undone when it passes more
+  // than that share of the changed region's volume from one subdomain (or
+  // the outside) to another: half the sum over labels of |volume after -
+  // volume before|.
   bool try_move(VertexId v, const Vec3& p, double w, double must_beat, bool allow_equal = false,
-                double* created_min = nullptr);
+                double* created_min = nullptr, double max_exchange = INFINITY);
 
   // Tetrahedra the last kept move created (alive now).
   std::span<const TetId> last_created() const { return tri_.last_created_tets(); }
@@ -85,6 +100,9 @@ class Mover {
   bool region_sound(VertexId v) const;
   bool boundary_only(TetId t) const;  // all four corners on surfaces
   double created_min() const;
+  // The share of the changed region's volume the last move passed between
+  // labels (see try_move); between relabelling and the facets' update.
+  double exchanged_share(VertexId moved) const;
   void apply(VertexId v, const Vec3& p, double w);
 
   mesher::Refiner& r_;
@@ -93,6 +111,9 @@ class Mover {
   mutable std::vector<TetId> star_;
   mutable VertexId star_of_ = triangulation::kNoVertex;
   mutable std::vector<TetId> scratch_;
+  mutable std::vector<TetId> old_slots_;  // scratch of exchanged_share
+  mutable std::vector<VertexId> old_vertices_;
+  mutable std::vector<std::pair<int, double>> label_volume_;
   mutable std::vector<uint32_t> cache_version_;  // version + 1 of the cached angle; 0: none
   mutable std::vector<double> cache_angle_;
   size_t attempts_ = 0, undone_ = 0;

@@ -28,6 +28,12 @@ constexpr double kAutoStep = 1.0;  // degrees the automatic bound rises by per p
 constexpr double kAutoMax = 40.0;  // the automatic bound stops here
 constexpr int kMaxPasses = 8;      // passes at one bound
 constexpr int kEffortPass = 3;     // from this pass at a bound on, more candidates
+// Largest share of the changed region's volume a move of a vertex with facets
+// on several patches may pass between subdomains (Mover::try_move). On
+// torus+sphere with ODT and Lloyd first (which alone move 0.9% of the inner
+// subdomain's volume) unlimited junction moves took the total past 1%; 5%
+// per move keeps it at 0.99% and most of the gain in angle.
+constexpr double kJunctionExchange = 0.05;
 
 class Perturber {
  public:
@@ -100,7 +106,7 @@ Vec3 worst_angle_gradient(const Mover& m, VertexId v, double h) {
 
 void Perturber::candidates_for(VertexId v, bool random, double before,
                                std::vector<Candidate>& out) {
-  if (!m_.movable(v)) return;
+  if (!m_.perturbable(v)) return;
   const double L = m_.shortest_edge(v);
   if (!(L > 0) || !std::isfinite(L)) return;
   const Vec3 p = m_.tri().point(v);
@@ -168,7 +174,10 @@ bool Perturber::improve(TetId t) {
         if (!s) continue;
         q = *s;
       }
-      if (m_.try_move(c.v, q, m_.tri().weight(c.v), before[i])) return true;
+      // A vertex near a junction of patches drags the other patches' facets
+      // along: it may not pass much volume between subdomains.
+      const double cap = m_.on_one_patch(c.v) ? INFINITY : kJunctionExchange;
+      if (m_.try_move(c.v, q, m_.tri().weight(c.v), before[i], false, nullptr, cap)) return true;
     }
   }
   return false;

@@ -1141,6 +1141,30 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   return r.status;
 }
 
+void Triangulation::tets_before_move(std::vector<TetId>& slots,
+                                     std::vector<VertexId>& vertices) const {
+  const Scratch& S = *scratch_;
+  if (!S.journal_valid) throw InternalError("triangulation: no move to look back on");
+  slots.clear();
+  vertices.clear();
+  if (S.journal.empty()) {  // in place: the same tetrahedra, the vertex elsewhere
+    for (TetId t : cavity_) {
+      slots.push_back(t);
+      vertices.insert(vertices.end(), &tets_[8 * t], &tets_[8 * t] + 4);
+    }
+    return;
+  }
+  for (const auto& r : S.journal) {
+    slots.push_back(r.slot);
+    vertices.insert(vertices.end(), r.w, r.w + 4);
+  }
+}
+
+Vec3 Triangulation::point_before_move() const {
+  if (!scratch_->journal_valid) throw InternalError("triangulation: no move to look back on");
+  return scratch_->journal_p;
+}
+
 void Triangulation::journal_tets(std::span<const TetId> tets) {
   Scratch& S = *scratch_;
   for (TetId t : tets) {

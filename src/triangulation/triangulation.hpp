@@ -149,6 +149,12 @@ class Triangulation {
   // otherwise.
   void undo_move();
   std::span<const TetId> last_undo_origins() const { return undo_origins_; }
+  // After a move that can be undone (until the next change): the
+  // tetrahedra it deleted as they were, their slots then and four vertices
+  // each, and the moved vertex's place before it. Throws InternalError
+  // otherwise.
+  void tets_before_move(std::vector<TetId>& slots, std::vector<VertexId>& vertices) const;
+  Vec3 point_before_move() const;
 
   // Removes everything.
   void clear();

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "domain/shapes.hpp"
 #include "mesher/refiner.hpp"
 #include "optimize/mover.hpp"
 #include "optimize/quality.hpp"
@@ -95,6 +96,60 @@ TEST(Mover, RefusedMoveRestoresTheComplex) {
   const Mesh after = r.extract();
   EXPECT_EQ(cells(after), cells(before));
   EXPECT_EQ(facets(after), facets(before));
+}
+
+// A move that passes volume between subdomains is refused under a cap of
+// 1e-9 (of the region's volume: roundoff); moves inside one subdomain pass
+// none.
+TEST(Mover, VolumeExchangeCap) {
+  const domain::Shape* shape = domain::find_shape("torus_sphere");
+  auto domain = domain::make_shape_domain(*shape);
+  MeshCriteria c;
+  c.facet.angle = 30;
+  c.facet.size = 0.3;
+  c.facet.distance = 0.03;
+  c.cell.radius_edge_ratio = 2;
+  c.cell.size = 0.6;
+  MeshOptions o;
+  o.optimize = OptimizeOptions::none();
+  mesher::Refiner r(*domain, c, o);
+  r.initialize();
+  r.refine();
+  Mover m(r);
+  size_t junction_tried = 0, junction_kept_uncapped = 0, inner_kept = 0;
+  std::vector<triangulation::VertexId> around;
+  for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity(); ++v) {
+    if (!m.tri().is_active(v) || !m.on_surface(v) || m.on_one_patch(v)) continue;
+    const auto n = m.normal(v);
+    if (!n) continue;
+    around.clear();
+    m.tri().adjacent_vertices(v, around);
+    triangulation::VertexId u = around[0] == triangulation::kGhost ? around[1] : around[0];
+    Vec3 d = m.tri().point(u) - m.tri().point(v);
+    d = d - dot(d, *n) * *n;
+    const auto q = m.project(v, m.tri().point(v) + 0.3 * d, *n, m.shortest_edge(v));
+    if (!q) continue;
+    ++junction_tried;
+    EXPECT_FALSE(m.try_move(v, *q, 0, -1, false, nullptr, 1e-9)) << "vertex " << v;
+    if (junction_tried <= 20 && m.try_move(v, *q, 0, -1, false, nullptr, INFINITY)) {
+      ++junction_kept_uncapped;
+      ASSERT_TRUE(m.tri().validate().ok);
+    }
+  }
+  EXPECT_GT(junction_tried, 20u);
+  EXPECT_GT(junction_kept_uncapped, 0u);
+  // Volume vertices whose tetrahedra are all in one subdomain: a tiny move
+  // changes no label.
+  for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity() && inner_kept < 5; ++v) {
+    if (!m.tri().is_active(v) || m.complex().vertex_dimension(v) != 3) continue;
+    const auto& star = m.star(v);
+    bool one = true;
+    for (auto t : star) one &= m.complex().label(t) == m.complex().label(star[0]);
+    if (!one || m.complex().label(star[0]) <= 0) continue;
+    const Vec3 q = m.tri().point(v) + Vec3{1e-3, 0, 0} * m.shortest_edge(v);
+    inner_kept += m.try_move(v, q, 0, -1, false, nullptr, 1e-9);
+  }
+  EXPECT_GT(inner_kept, 0u);
 }
 
 }  // namespace

@@ -519,6 +519,40 @@ INSTANTIATE_TEST_SUITE_P(All, OptimizersDeterminism,
                            return param_name(std::get<0>(info.param), std::get<1>(info.param));
                          });
 
+// Surface vertices with triangles on several patches (near the curves where
+// the torus and the sphere meet, which are not protected): the perturber
+// moves some of them, on their own patch. (The smoothers move only those that
+// lose their other patches' facets on the way.)
+std::set<std::array<double, 3>> junction_vertices(const Mesh& m) {
+  std::vector<std::set<int>> patches(m.vertices.size());
+  for (size_t i = 0; i < m.triangles.size(); ++i)
+    for (uint32_t v : m.triangles[i]) patches[v].insert(m.triangle_patch[i]);
+  std::set<std::array<double, 3>> out;
+  for (size_t v = 0; v < m.vertices.size(); ++v)
+    if (m.vertex_dimension[v] == 2 && patches[v].size() > 1)
+      out.insert({m.vertices[v].x, m.vertices[v].y, m.vertices[v].z});
+  return out;
+}
+
+std::set<std::array<double, 3>> all_vertices(const Mesh& m) {
+  std::set<std::array<double, 3>> out;
+  for (const Vec3& p : m.vertices) out.insert({p.x, p.y, p.z});
+  return out;
+}
+
+size_t moved(const std::set<std::array<double, 3>>& from, const Mesh& to) {
+  const auto there = all_vertices(to);
+  size_t n = 0;
+  for (const auto& p : from) n += !there.count(p);
+  return n;
+}
+
+TEST(JunctionVertices, ThePerturberMovesThem) {
+  const auto junction = junction_vertices(before(Shape::torus_sphere));
+  ASSERT_GT(junction.size(), 100u);
+  EXPECT_GT(moved(junction, after(Shape::torus_sphere, Config::perturb)), 10u);
+}
+
 TEST(OptimizeNone, RunsNothing) {
   const Mesh& m = before(Shape::sphere);
   EXPECT_TRUE(m.optimization.empty());
