@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <numbers>
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
@@ -60,6 +62,7 @@ struct Case {
   std::unique_ptr<Domain> domain;
   std::vector<ImplicitFunction> functions;  // the surfaces: f = 0
   MeshCriteria criteria;
+  mutable std::optional<std::map<int, double>> reference;  // reference_volumes, once
 };
 
 MeshCriteria criteria(double facet_size, double facet_distance, double cell_size) {
@@ -250,12 +253,52 @@ std::map<int, double> volume_per_subdomain(const Mesh& m) {
   return v;
 }
 
-void expect_volumes_kept(const Mesh& before, const Mesh& after) {
+// The domain's own volume per subdomain, by the midpoint rule on a 200^3 grid
+// over the box of its subdomains (found on a 64^3 grid over its bbox, one
+// cell wider each way); within about 0.2% here.
+std::map<int, double> midpoint_volumes(const Domain& d, const Bbox& box, int n, Bbox* occupied) {
+  const Vec3 h = (box.max - box.min) * (1.0 / n);
+  std::map<int, double> v;
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const Vec3 p = box.min + Vec3{(i + 0.5) * h.x, (j + 0.5) * h.y, (k + 0.5) * h.z};
+        const int label = d.subdomain(p);
+        if (label <= 0) continue;
+        v[label] += h.x * h.y * h.z;
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      }
+  if (occupied) *occupied = {lo - h, hi + h};
+  return v;
+}
+
+std::map<int, double> reference_volumes(const Domain& d) {
+  Bbox occupied;
+  midpoint_volumes(d, d.bbox(), 64, &occupied);
+  return midpoint_volumes(d, occupied, 200, nullptr);
+}
+
+// Each subdomain's volume stays within 1% of before, or, where the
+// unoptimized mesh is itself that far off (its facets are chords: on
+// torus+sphere the inner subdomain is 0.9% short of the domain's), it comes
+// closer to the domain's volume and is within 1% of it: smoothing the
+// surface restores volume, which is no label lost.
+void expect_volumes_kept(const Case& c, const Mesh& before, const Mesh& after) {
   const auto vb = volume_per_subdomain(before), va = volume_per_subdomain(after);
   ASSERT_EQ(vb.size(), va.size());
+  if (!c.reference) c.reference = reference_volumes(*c.domain);
   for (const auto& [label, volume] : vb) {
     ASSERT_TRUE(va.count(label)) << "subdomain " << label << " is gone";
-    EXPECT_NEAR(va.at(label), volume, 0.01 * volume) << "subdomain " << label;
+    const double now = va.at(label);
+    if (std::fabs(now - volume) <= 0.01 * volume) continue;
+    ASSERT_TRUE(c.reference->count(label)) << "subdomain " << label;
+    const double exact = c.reference->at(label);
+    EXPECT_TRUE(std::fabs(now - exact) <= 0.01 * exact &&
+                std::fabs(now - exact) < std::fabs(volume - exact))
+        << "subdomain " << label << ": " << volume << " before, " << now << " after, " << exact
+        << " in the domain";
   }
 }
 
@@ -325,7 +368,7 @@ void expect_valid(const Case& c, const Mesh& before, const Mesh& after) {
   expect_min_dihedral_not_lower(before, after);
   expect_no_inverted_or_flat(after);
   expect_surface_vertices_on_surface(c, after);
-  expect_volumes_kept(before, after);
+  expect_volumes_kept(c, before, after);
   expect_boundary_closed(after);
   expect_regular(after);
 }
@@ -475,7 +518,7 @@ TEST_P(Optimizers, ImproveTheMeshWithoutBreakingIt) {
   }
   {
     SCOPED_TRACE("volume per subdomain");
-    expect_volumes_kept(b, a);
+    expect_volumes_kept(c, b, a);
   }
   {
     SCOPED_TRACE("closed boundary");
@@ -551,6 +594,19 @@ TEST(JunctionVertices, ThePerturberMovesThem) {
   const auto junction = junction_vertices(before(Shape::torus_sphere));
   ASSERT_GT(junction.size(), 100u);
   EXPECT_GT(moved(junction, after(Shape::torus_sphere, Config::perturb)), 10u);
+}
+
+// The reference the volume check falls back on is the domain's volume.
+TEST(ReferenceVolumes, UnitSphereAndTorusSphere) {
+  const auto sphere = reference_volumes(*get_case(Shape::sphere).domain);
+  ASSERT_EQ(sphere.size(), 1u);
+  EXPECT_NEAR(sphere.at(1), 4.0 * std::numbers::pi / 3.0, 2e-3 * 4.19);
+  // The torus (R = 1.5, r = 0.5) has volume 2 pi^2 R r^2 = 7.4022, shared by
+  // subdomains 1 (torus only) and 3 (torus and sphere).
+  const auto ts = reference_volumes(*get_case(Shape::torus_sphere).domain);
+  ASSERT_EQ(ts.size(), 3u);
+  EXPECT_NEAR(ts.at(1) + ts.at(3), 2 * std::numbers::pi * std::numbers::pi * 1.5 * 0.25,
+              2e-3 * 7.4);
 }
 
 TEST(OptimizeNone, RunsNothing) {
