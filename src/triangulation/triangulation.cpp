@@ -181,6 +181,7 @@ void Triangulation::clear() {
   cavity_.clear();
   created_.clear();
   undo_origins_.clear();
+  move_stats_ = {};
   dimension_ = -1;
   weighted_ = false;
   n_candidates_ = 0;
@@ -1095,8 +1096,15 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   incident_tets(v, S.star);
   const bool on_hull =
       std::any_of(S.star.begin(), S.star.end(), [&](TetId t) { return is_infinite(t); });
-  if (!on_hull && (move_in_place(v, p, w) || move_by_recone(v, p, w)))
+  if (!on_hull && move_in_place(v, p, w)) {
+    ++move_stats_.in_place;
     return InsertStatus::inserted;
+  }
+  if (!on_hull && move_by_recone(v, p, w)) {
+    ++move_stats_.recone;
+    return InsertStatus::inserted;
+  }
+  ++move_stats_.general;
 
   // The star changes: remove, then insert at the new place. The lists of
   // deleted and created tetrahedra cover both steps: deleted = the old star
@@ -1311,6 +1319,9 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
       edges.push_back({key, uint32_t(i)});
     }
   }
+  // One facet between cone tetrahedra may fail the test: a 2-3 flip of it
+  // may then give the regular triangulation (planned and checked below).
+  size_t bad = SIZE_MAX;
   if (ok) {
     std::sort(edges.begin(), edges.end());
     for (size_t i = 0; ok && i < edges.size(); i += 2) {
@@ -1327,9 +1338,18 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
       VertexId apex = kNoVertex;
       for (int j = 0; j < 4; ++j)
         if (b2.v[j] != v && b2.v[j] != e0 && b2.v[j] != e1) apex = b2.v[j];
-      if (apex == kNoVertex || conflict_with(b1.v, apex)) ok = false;
+      if (apex == kNoVertex || apex == kGhost) {
+        ok = false;
+      } else if (conflict_with(b1.v, apex)) {
+        if (bad == SIZE_MAX)
+          bad = i;
+        else
+          ok = false;
+      }
     }
   }
+  Flip23 flip;
+  if (ok && bad != SIZE_MAX) ok = plan_flip23(v, bad, flip);
   if (ok) {  // no vertex of the region may vanish inside it
     auto& on = S.recone_vertices;
     on.clear();
@@ -1353,8 +1373,147 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
   }
   journal_tets(cavity_);
   star_cavity();
+  if (bad != SIZE_MAX) {
+    apply_flip23(flip);
+    ++move_stats_.recone_flip;
+  }
   last_tet_ = created_.front();
   return true;
+}
+
+// The 2-3 flip of the one facet (v, e0, e1) between the cone tetrahedra over
+// boundary facets i1 and i2 (apexes a and b) that is not locally regular:
+// when the segment ab crosses that triangle, the two tetrahedra become
+// (a, b, v, e0), (a, b, e0, e1), (a, b, e1, v). The result is the regular
+// triangulation when each of the six facets around the three new ones is
+// locally regular: the two on the region's boundary against the outer
+// tetrahedra, the four through v against the neighbouring cone tetrahedra
+// (the three facets between the new ones are, as the flipped one was not).
+bool Triangulation::plan_flip23(VertexId v, size_t edge_index, Flip23& fl) const {
+  const Scratch& S = *scratch_;
+  const auto& edges = S.recone_edges;
+  fl.i1 = edges[edge_index].second;
+  fl.i2 = edges[edge_index + 1].second;
+  fl.e0 = VertexId(edges[edge_index].first >> 32);
+  fl.e1 = VertexId(edges[edge_index].first);
+  const auto& b1 = S.boundary[fl.i1];
+  const auto& b2 = S.boundary[fl.i2];
+  auto apex_of = [&](const Scratch::Boundary& b, VertexId x, VertexId y) {
+    for (int j = 0; j < 4; ++j)
+      if (b.v[j] != v && b.v[j] != x && b.v[j] != y) return b.v[j];
+    return kNoVertex;
+  };
+  fl.a = apex_of(b1, fl.e0, fl.e1);
+  fl.b = apex_of(b2, fl.e0, fl.e1);
+  const VertexId a = fl.a, b = fl.b, e0 = fl.e0, e1 = fl.e1;
+  if (a == kNoVertex || b == kNoVertex || a == kGhost || b == kGhost || e0 == kGhost ||
+      e1 == kGhost)
+    return false;
+  // The three new tetrahedra, positively oriented: ab crosses (v, e0, e1)
+  // when all three orientations have one sign.
+  const VertexId cand[3][4] = {{a, b, v, e0}, {a, b, e0, e1}, {a, b, e1, v}};
+  int sign = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double o = orient3d(points_[cand[k][0]], points_[cand[k][1]], points_[cand[k][2]],
+                              points_[cand[k][3]]);
+    const int sk = o > 0 ? 1 : o < 0 ? -1 : 0;
+    if (sk == 0 || (sign != 0 && sk != sign)) return false;
+    sign = sk;
+  }
+  for (int k = 0; k < 3; ++k) {
+    std::memcpy(fl.t[k], cand[k], sizeof fl.t[k]);
+    if (sign < 0) std::swap(fl.t[k][2], fl.t[k][3]);
+  }
+  // Boundary facets (e0, e1, a) and (e0, e1, b) against their outer
+  // tetrahedra, both in the middle tetrahedron (a, b, e0, e1).
+  for (const auto* bb : {&b1, &b2}) {
+    const TetId o = bb->outer >> 2;
+    const VertexId x = tets_[8 * o + (bb->outer & 3)];
+    if (x == kGhost || conflict_with(fl.t[1], x)) return false;
+  }
+  // The facets (v, e, c) for e in {e0, e1} and c in {a, b}: the cone
+  // tetrahedron across them from b1 (c = a) or b2 (c = b), over the boundary
+  // facet sharing the edge (e, c); its apex against the new tetrahedron
+  // holding (v, e, c): (a, b, v, e0) for e0, (a, b, e1, v) for e1.
+  for (int side = 0; side < 2; ++side) {
+    const size_t own = side == 0 ? fl.i1 : fl.i2;
+    const VertexId c = side == 0 ? a : b;
+    for (int k = 0; k < 2; ++k) {
+      const VertexId e = k == 0 ? e0 : e1;
+      const uint64_t key = e < c ? (uint64_t(e) << 32 | c) : (uint64_t(c) << 32 | e);
+      auto it = std::lower_bound(edges.begin(), edges.end(), std::make_pair(key, uint32_t(0)));
+      if (it == edges.end() || it->first != key || it + 1 == edges.end() || (it + 1)->first != key)
+        return false;
+      const size_t other = it->second == own ? (it + 1)->second : it->second;
+      const VertexId x = apex_of(S.boundary[other], e, c);
+      if (x == kNoVertex || x == kGhost || conflict_with(fl.t[k == 0 ? 0 : 2], x)) return false;
+    }
+  }
+  return true;
+}
+
+// Carries out a planned flip on the cone star_cavity() built: the cone
+// tetrahedra over boundary facets i1 and i2 (created_[i1], created_[i2])
+// give their slots and one new slot to the three tetrahedra.
+void Triangulation::apply_flip23(const Flip23& fl) {
+  const TetId t1 = created_[fl.i1], t2 = created_[fl.i2];
+  // The six outer faces, by their vertex sets: for each old face not shared
+  // by t1 and t2, its packed neighbour slot.
+  struct Outer {
+    VertexId k[3];
+    uint32_t slot;
+  };
+  Outer outer[6];
+  int n = 0;
+  for (TetId t : {t1, t2})
+    for (int f = 0; f < 4; ++f) {
+      const uint32_t slot = tets_[8 * t + 4 + f];
+      if ((slot >> 2) == t1 || (slot >> 2) == t2) continue;  // the flipped facet
+      Outer& o = outer[n++];
+      for (int j = 0; j < 3; ++j) o.k[j] = tets_[8 * t + kFacet[f][j]];
+      std::sort(o.k, o.k + 3);
+      o.slot = slot;
+    }
+  const TetId t3 = new_tet();
+  mark_[t3] = 0;
+  created_.push_back(t3);
+  const TetId slots[3] = {t1, t3, t2};  // (a, b, v, e0), (a, b, e0, e1), (a, b, e1, v)
+  for (int k = 0; k < 3; ++k) {
+    std::memcpy(&tets_[8 * slots[k]], fl.t[k], sizeof fl.t[k]);
+    for (int j = 0; j < 4; ++j) vertex_tet_[fl.t[k][j]] = slots[k];
+  }
+  for (int k = 0; k < 3; ++k) {
+    const TetId t = slots[k];
+    for (int f = 0; f < 4; ++f) {
+      VertexId key[3];
+      for (int j = 0; j < 3; ++j) key[j] = tets_[8 * t + kFacet[f][j]];
+      std::sort(key, key + 3);
+      bool done = false;
+      for (int m = 0; m < 6 && !done; ++m)
+        if (outer[m].k[0] == key[0] && outer[m].k[1] == key[1] && outer[m].k[2] == key[2]) {
+          tets_[8 * t + 4 + f] = outer[m].slot;
+          tets_[slot_index(outer[m].slot)] = 4 * t + uint32_t(f);
+          done = true;
+        }
+      // Otherwise a facet between two of the new tetrahedra: (a, b, e0)
+      // between the first two, (a, b, e1) between the last two, (a, b, v)
+      // between the first and the last.
+      for (int k2 = 0; k2 < 3 && !done; ++k2) {
+        if (k2 == k) continue;
+        const TetId u = slots[k2];
+        for (int g = 0; g < 4 && !done; ++g) {
+          VertexId key2[3];
+          for (int j = 0; j < 3; ++j) key2[j] = tets_[8 * u + kFacet[g][j]];
+          std::sort(key2, key2 + 3);
+          if (key2[0] == key[0] && key2[1] == key[1] && key2[2] == key[2]) {
+            tets_[8 * t + 4 + f] = 4 * u + uint32_t(g);
+            done = true;
+          }
+        }
+      }
+      if (!done) throw InternalError("triangulation: 2-3 flip lost a facet");
+    }
+  }
 }
 
 // The move keeps the star's combinatorics when every tetrahedron of the star

@@ -134,7 +134,10 @@ class Triangulation {
   // status of the re-insertion (inserted, or hidden/duplicate, in which case
   // the vertex has left the triangulation and is in state hidden). When the
   // star keeps its combinatorics only the point changes (no tetrahedron is
-  // rebuilt). Afterwards last_removed_tets() lists the tetrahedra that
+  // rebuilt); when the new place sees the whole region the move changes, the
+  // region is re-coned from it, with one 2-3 flip where one facet of the cone
+  // is not locally regular; otherwise the vertex is removed and inserted
+  // again (move_stats() counts the four). Afterwards last_removed_tets() lists the tetrahedra that
   // existed before and were deleted or changed, last_created_tets() the
   // tetrahedra that are new or changed (ids may appear in both: slots are
   // reused). Moving a vertex back restores the same triangulation
@@ -251,6 +254,12 @@ class Triangulation {
 
   // Fallback counters of point location (walks that exceeded their budget).
   uint64_t locate_fallbacks() const { return locate_fallbacks_; }
+  // How the moves went since the last clear(): star kept, region re-coned
+  // (with one 2-3 flip, of those), or removal and re-insertion.
+  struct MoveStats {
+    uint64_t in_place = 0, recone = 0, recone_flip = 0, general = 0;
+  };
+  const MoveStats& move_stats() const { return move_stats_; }
 
   // The cavity of the last successful insertion: ids of the tetrahedra it
   // deleted (before deletion; now dead or reused) and of those it created.
@@ -289,6 +298,13 @@ class Triangulation {
   void remove_impl(VertexId v);
   bool move_in_place(VertexId v, const Vec3& p, double w);
   bool move_by_recone(VertexId v, const Vec3& p, double w);
+  struct Flip23 {
+    size_t i1, i2;          // the two boundary entries whose cone tetrahedra flip
+    VertexId e0, e1, a, b;  // the flipped facet is (v, e0, e1); a, b their apexes
+    VertexId t[3][4];       // the new tetrahedra, positively oriented
+  };
+  bool plan_flip23(VertexId v, size_t edge_index, Flip23& flip) const;
+  void apply_flip23(const Flip23& flip);
   bool conflict_with(const VertexId q[4], VertexId x) const;
   void star_cavity();
   void journal_tets(std::span<const TetId> tets);
@@ -317,6 +333,7 @@ class Triangulation {
   std::vector<VertexId> pending_;  // points waiting for the triangulation to be 3D
   std::vector<TetId> cavity_, created_;
   std::vector<TetId> undo_origins_;  // see last_undo_origins()
+  MoveStats move_stats_;
   std::unique_ptr<Scratch> scratch_;
 
   int dimension_ = -1;

@@ -196,6 +196,51 @@ std::vector<double> random_weights(size_t n, double max, uint64_t seed) {
 // hides a point (a point must come within about 0.01 of a heavier one).
 constexpr double kMaxWeight = 1e-4;
 
+// Moves of a size that often changes the star: each path of move()
+// (kept star, re-coned region, re-coned with one 2-3 flip, removal and
+// re-insertion) occurs; every tenth move the triangulation is the one built
+// from scratch from the same points and weights, and every third move is
+// undone and gives back the same tetrahedra.
+TEST(MoveLists, EveryPathGivesTheTriangulationOfThePoints) {
+  for (const bool weighted : {false, true}) {
+    SCOPED_TRACE(weighted ? "weighted" : "unweighted");
+    const auto weights = weighted ? random_weights(kPoints, kMaxWeight, 3) : std::vector<double>{};
+    Triangulation t = build(random_cube(kPoints, 21), weights);
+    std::mt19937_64 rng(22);
+    std::uniform_real_distribution<double> u(-0.06, 0.06);
+    MoveCounts counts;
+    for (int k = 0; k < 300; ++k) {
+      const VertexId v = random_active(t, rng, kPoints);
+      const Vec3 step{u(rng), u(rng), u(rng)};
+      if (k % 3 == 2) {  // moved and undone: the same tetrahedra as before
+        const auto quads = quad_set(t);
+        ASSERT_EQ(t.move(v, t.point(v) + step, t.weight(v)), InsertStatus::inserted);
+        t.undo_move();
+        ASSERT_TRUE(t.validate().ok);
+        ASSERT_EQ(quad_set(t), quads) << "undo of move " << k;
+        continue;
+      }
+      move_and_check(t, v, t.point(v) + step, t.weight(v), counts);
+      if (HasFatalFailure()) return;
+      if (k % 10 != 9) continue;
+      std::vector<Vec3> pts;
+      std::vector<double> ws;
+      for (VertexId x = 0; x < t.vertex_capacity(); ++x) {
+        pts.push_back(t.point(x));
+        ws.push_back(t.weight(x));
+      }
+      Triangulation fresh;
+      for (size_t i = 0; i < pts.size(); ++i) fresh.insert(pts[i], ws[i]);
+      ASSERT_EQ(quad_set(fresh), quad_set(t)) << "after move " << k;
+    }
+    const auto& st = t.move_stats();
+    EXPECT_GT(st.in_place, 0u);
+    EXPECT_GT(st.recone - st.recone_flip, 0u);
+    EXPECT_GT(st.recone_flip, 0u);
+    EXPECT_GT(st.general, 0u);
+  }
+}
+
 TEST(MoveLists, SmallMovesWeighted) {
   Triangulation t = build(random_cube(kPoints, 8), random_weights(kPoints, kMaxWeight, 1));
   ASSERT_TRUE(t.is_weighted());
