@@ -72,6 +72,7 @@ const std::vector<TetId>& Mover::star(VertexId v) const {
     star_.clear();
     tri_.incident_tets(v, star_);
     star_of_ = v;
+    ++star_version_;
   }
   return star_;
 }
@@ -83,33 +84,68 @@ double Mover::star_min(VertexId v) const {
   return m;
 }
 
-double Mover::star_min_at(VertexId v, const Vec3& p, double beat) const {
-  double m = 180;
-  for (TetId t : star(v)) {
+// The mesh tetrahedra of v's star with v first (an even permutation keeps
+// the orientation), their fixed face (opposite v) normal and its inverse
+// length: star_min_at computes only the three faces through v.
+const std::vector<Mover::StarTet>& Mover::star_geometry(VertexId v) const {
+  const auto& s = star(v);
+  if (geometry_of_ == v && geometry_version_ == star_version_) return geometry_;
+  static constexpr int kEven[4][4] = {{0, 1, 2, 3}, {1, 0, 3, 2}, {2, 3, 0, 1}, {3, 2, 1, 0}};
+  geometry_.clear();
+  for (TetId t : s) {
     if (!in_mesh(t)) continue;
-    Vec3 q[4];
-    for (int i = 0; i < 4; ++i) {
-      const VertexId u = tri_.vertex(t, i);
-      q[i] = u == v ? p : tri_.point(u);
-    }
+    const int iv = tri_.index_of(t, v);
+    StarTet g;
+    g.t = t;
+    for (int j = 0; j < 4; ++j) g.ids[j] = tri_.vertex(t, kEven[iv][j]);
+    g.a = tri_.point(g.ids[1]);
+    g.b = tri_.point(g.ids[2]);
+    g.c = tri_.point(g.ids[3]);
+    g.n0 = cross(g.c - g.a, g.b - g.a);  // as fast_min_dihedral's n[0]
+    const double len = norm(g.n0);
+    g.inv0 = len > 0 ? 1.0 / len : 0.0;
+    g.boundary = boundary_only(t);
+    geometry_.push_back(g);
+  }
+  geometry_of_ = v;
+  geometry_version_ = star_version_;
+  return geometry_;
+}
+
+double Mover::star_min_at(VertexId v, const Vec3& p, double beat) const {
+  // In cosines of the smallest angle (larger = worse), converted once.
+  double worst = -1;  // cos 180
+  const double beat_cos = beat >= 0 ? std::cos(beat * (std::numbers::pi / 180.0)) : 2.0;
+  for (const StarTet& g : star_geometry(v)) {
+    // fast_min_dihedral's normals with v = q0: n[0] fixed, the others
+    // through v.
+    const Vec3 ab = g.a - p, ac = g.b - p, ad = g.c - p;
+    const Vec3 n1 = cross(ac, ad), n2 = cross(ad, ab), n3 = cross(ab, ac);
     // An inverted tetrahedron is worse than any: the prediction says no.
-    if (dot(q[1] - q[0], cross(q[2] - q[0], q[3] - q[0])) <= 0) return 0;
-    const double a = fast_min_dihedral(q[0], q[1], q[2], q[3]);
-    if (a >= m) continue;
+    if (dot(ab, n1) <= 0 || !(g.inv0 > 0)) return 0;
+    const double l1 = norm(n1), l2 = norm(n2), l3 = norm(n3);
+    if (!(l1 > 0) || !(l2 > 0) || !(l3 > 0)) return 0;
+    const double i1 = 1 / l1, i2 = 1 / l2, i3 = 1 / l3;
+    double c = -dot(g.n0, n1) * (g.inv0 * i1);
+    c = std::max(c, -dot(g.n0, n2) * (g.inv0 * i2));
+    c = std::max(c, -dot(g.n0, n3) * (g.inv0 * i3));
+    c = std::max(c, -dot(n1, n2) * (i1 * i2));
+    c = std::max(c, -dot(n1, n3) * (i1 * i3));
+    c = std::max(c, -dot(n2, n3) * (i2 * i3));
+    if (c <= worst) continue;
     // A bad tetrahedron whose corners are all on the boundary may leave the
     // mesh with the move (its circumcentre crosses the surface): ask the
     // oracle where its new centre is.
-    if (boundary_only(t)) {
-      const VertexId* u = tri_.vertices(t);
-      const auto z =
-          geometry::weighted_circumcenter(q[0], tri_.weight(u[0]), q[1], tri_.weight(u[1]), q[2],
-                                          tri_.weight(u[2]), q[3], tri_.weight(u[3]), 0x1p-24);
+    if (g.boundary) {
+      const auto z = geometry::weighted_circumcenter(
+          p, tri_.weight(g.ids[0]), g.a, tri_.weight(g.ids[1]), g.b, tri_.weight(g.ids[2]), g.c,
+          tri_.weight(g.ids[3]), 0x1p-24);
       if (z && domain_.subdomain(*z) <= 0) continue;
     }
-    m = a;
-    if (m <= beat) return m;
+    worst = c;
+    if (worst >= beat_cos) return fast_acos_degrees(std::clamp(worst, -1.0, 1.0));
   }
-  return m;
+  return worst < -0.5 ? 180.0 : fast_acos_degrees(std::clamp(worst, -1.0, 1.0));
 }
 
 bool Mover::boundary_only(TetId t) const {

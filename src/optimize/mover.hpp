@@ -108,8 +108,22 @@ class Mover {
   mesher::Refiner& r_;
   triangulation::Triangulation& tri_;
   const Domain& domain_;
+  struct StarTet {
+    TetId t;
+    VertexId ids[4];  // v first, orientation kept
+    Vec3 a, b, c;     // the points of ids[1..3]
+    Vec3 n0;          // normal of the face (a, b, c), as in fast_min_dihedral
+    double inv0;      // 1 / |n0| (0 when flat)
+    bool boundary;    // boundary_only(t)
+  };
+  const std::vector<StarTet>& star_geometry(VertexId v) const;
+
   mutable std::vector<TetId> star_;
   mutable VertexId star_of_ = triangulation::kNoVertex;
+  mutable uint64_t star_version_ = 0;  // bumped when star_ is rebuilt
+  mutable std::vector<StarTet> geometry_;
+  mutable VertexId geometry_of_ = triangulation::kNoVertex;
+  mutable uint64_t geometry_version_ = 0;
   mutable std::vector<TetId> scratch_;
   mutable std::vector<TetId> old_slots_;  // scratch of exchanged_share
   mutable std::vector<VertexId> old_vertices_;
