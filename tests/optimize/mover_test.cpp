@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <set>
 #include <string>
@@ -61,19 +62,35 @@ std::set<std::pair<Key, int>> facets(const Mesh& m) {
   return s;
 }
 
+// A domain refined without optimization, with what the refiner refers to.
+struct Refined {
+  std::unique_ptr<Domain> domain;
+  MeshCriteria criteria;
+  MeshOptions options;
+  std::unique_ptr<mesher::Refiner> refiner;
+};
+
+std::unique_ptr<Refined> refined(std::unique_ptr<Domain> domain, double facet_size,
+                                 double facet_distance, double cell_size) {
+  auto r = std::make_unique<Refined>();
+  r->domain = std::move(domain);
+  r->criteria.facet.angle = 30;
+  r->criteria.facet.size = facet_size;
+  r->criteria.facet.distance = facet_distance;
+  r->criteria.cell.radius_edge_ratio = 2;
+  r->criteria.cell.size = cell_size;
+  r->options.optimize = OptimizeOptions::none();
+  r->refiner = std::make_unique<mesher::Refiner>(*r->domain, r->criteria, r->options);
+  r->refiner->initialize();
+  r->refiner->refine();
+  return r;
+}
+
 TEST(Mover, RefusedMoveRestoresTheComplex) {
-  auto domain = make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2});
-  MeshCriteria c;
-  c.facet.angle = 30;
-  c.facet.size = 0.25;
-  c.facet.distance = 0.05;
-  c.cell.radius_edge_ratio = 2;
-  c.cell.size = 0.25;
-  MeshOptions o;
-  o.optimize = OptimizeOptions::none();
-  mesher::Refiner r(*domain, c, o);
-  r.initialize();
-  r.refine();
+  const auto ref =
+      refined(make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2}),
+              0.25, 0.05, 0.25);
+  mesher::Refiner& r = *ref->refiner;
   const Mesh before = r.extract();
   Mover m(r);
   // Every vertex is pushed halfway to a neighbour and asked to beat 180
@@ -102,20 +119,9 @@ TEST(Mover, RefusedMoveRestoresTheComplex) {
 // 1e-9 (of the region's volume: roundoff); moves inside one subdomain pass
 // none.
 TEST(Mover, VolumeExchangeCap) {
-  const domain::Shape* shape = domain::find_shape("torus_sphere");
-  auto domain = domain::make_shape_domain(*shape);
-  MeshCriteria c;
-  c.facet.angle = 30;
-  c.facet.size = 0.3;
-  c.facet.distance = 0.03;
-  c.cell.radius_edge_ratio = 2;
-  c.cell.size = 0.6;
-  MeshOptions o;
-  o.optimize = OptimizeOptions::none();
-  mesher::Refiner r(*domain, c, o);
-  r.initialize();
-  r.refine();
-  Mover m(r);
+  const auto ref =
+      refined(domain::make_shape_domain(*domain::find_shape("torus_sphere")), 0.3, 0.03, 0.6);
+  Mover m(*ref->refiner);
   size_t junction_tried = 0, junction_kept_uncapped = 0, inner_kept = 0;
   std::vector<triangulation::VertexId> around;
   for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity(); ++v) {
