@@ -1268,7 +1268,9 @@ bool Triangulation::conflict_with(const VertexId q[4], VertexId x) const {
 // every cone tetrahedron is positively oriented, every facet between two of
 // them is locally regular (those on the boundary are, by construction), and
 // no vertex of the region is left inside it. Then the result is locally
-// regular everywhere, hence the regular triangulation. Most of the
+// regular everywhere, hence the regular triangulation. When exactly one facet
+// between cone tetrahedra is not locally regular, a planned 2-3 flip of it
+// (plan_flip23) may still give the regular triangulation. Most of the
 // optimizers' moves (short steps, growing weights) pass, and skip the
 // removal's link triangulation.
 bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
