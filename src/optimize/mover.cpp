@@ -67,14 +67,22 @@ double Mover::compute_angle(TetId t, uint32_t version) const {
   return a;
 }
 
-const std::vector<TetId>& Mover::star(VertexId v) const {
-  if (star_of_ != v) {
-    star_.clear();
-    tri_.incident_tets(v, star_);
-    star_of_ = v;
-    ++star_version_;
-  }
-  return star_;
+Mover::CachedStar& Mover::cached_star(VertexId v) const {
+  for (CachedStar& c : stars_)
+    if (c.v == v) return c;
+  // The perturber asks about the four corners of a sliver in turn: room for
+  // four, the oldest replaced.
+  CachedStar& c = stars_[next_star_];
+  next_star_ = (next_star_ + 1) % stars_.size();
+  c.v = v;
+  c.tets.clear();
+  tri_.incident_tets(v, c.tets);
+  c.geometry_valid = false;
+  return c;
+}
+
+void Mover::forget_stars() {
+  for (CachedStar& c : stars_) c.v = kNoVertex;
 }
 
 double Mover::star_min(VertexId v) const {
@@ -88,11 +96,12 @@ double Mover::star_min(VertexId v) const {
 // the orientation), their fixed face (opposite v) normal and its inverse
 // length: star_min_at computes only the three faces through v.
 const std::vector<Mover::StarTet>& Mover::star_geometry(VertexId v) const {
-  const auto& s = star(v);
-  if (geometry_of_ == v && geometry_version_ == star_version_) return geometry_;
+  CachedStar& cs = cached_star(v);
+  if (cs.geometry_valid) return cs.geometry;
   static constexpr int kEven[4][4] = {{0, 1, 2, 3}, {1, 0, 3, 2}, {2, 3, 0, 1}, {3, 2, 1, 0}};
-  geometry_.clear();
-  for (TetId t : s) {
+  std::vector<StarTet>& geometry = cs.geometry;
+  geometry.clear();
+  for (TetId t : cs.tets) {
     if (!in_mesh(t)) continue;
     const int iv = tri_.index_of(t, v);
     StarTet g;
@@ -105,11 +114,10 @@ const std::vector<Mover::StarTet>& Mover::star_geometry(VertexId v) const {
     const double len = norm(g.n0);
     g.inv0 = len > 0 ? 1.0 / len : 0.0;
     g.boundary = boundary_only(t);
-    geometry_.push_back(g);
+    geometry.push_back(g);
   }
-  geometry_of_ = v;
-  geometry_version_ = star_version_;
-  return geometry_;
+  cs.geometry_valid = true;
+  return geometry;
 }
 
 double Mover::star_min_at(VertexId v, const Vec3& p, double beat) const {
@@ -221,7 +229,7 @@ std::optional<Vec3> Mover::project(VertexId v, const Vec3& p, const Vec3& n, dou
 
 void Mover::apply(VertexId v, const Vec3& p, double w) {
   const auto status = tri_.move(v, p, w);
-  star_of_ = kNoVertex;
+  forget_stars();
   if (status != triangulation::InsertStatus::inserted)
     throw InternalError("optimizer: vertex " + std::to_string(v) +
                         " left the triangulation when moved (hidden or duplicate)");
@@ -328,7 +336,7 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
   if (!good) {
     ++undone_;
     tri_.undo_move();
-    star_of_ = kNoVertex;
+    forget_stars();
     r_.restore_after_undo();
     return false;
   }
@@ -336,7 +344,7 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
   if (region_sound(v)) return true;
   ++undone_;
   tri_.undo_move();
-  star_of_ = kNoVertex;
+  forget_stars();
   r_.update_after_move();
   return false;
 }

@@ -6,6 +6,7 @@
 // (the regular triangulation is unique, the oracle deterministic).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -44,7 +45,7 @@ class Mover {
   // Stops early (returning a value <= beat) once it is known to be <= beat.
   double star_min_at(VertexId v, const Vec3& p, double beat = -1) const;
   // The tetrahedra around v (finite and infinite), cached until the next move.
-  const std::vector<TetId>& star(VertexId v) const;
+  const std::vector<TetId>& star(VertexId v) const { return cached_star(v).tets; }
   double shortest_edge(VertexId v) const;
   // Smallest angle over all tetrahedra of the mesh.
   double mesh_min() const;
@@ -118,12 +119,18 @@ class Mover {
   };
   const std::vector<StarTet>& star_geometry(VertexId v) const;
 
-  mutable std::vector<TetId> star_;
-  mutable VertexId star_of_ = triangulation::kNoVertex;
-  mutable uint64_t star_version_ = 0;  // bumped when star_ is rebuilt
-  mutable std::vector<StarTet> geometry_;
-  mutable VertexId geometry_of_ = triangulation::kNoVertex;
-  mutable uint64_t geometry_version_ = 0;
+  // Stars (and their geometry) of the last few vertices asked about, until
+  // the next change of the triangulation.
+  struct CachedStar {
+    VertexId v = triangulation::kNoVertex;
+    std::vector<TetId> tets;
+    std::vector<StarTet> geometry;
+    bool geometry_valid = false;
+  };
+  CachedStar& cached_star(VertexId v) const;
+  void forget_stars();
+  mutable std::array<CachedStar, 4> stars_;
+  mutable size_t next_star_ = 0;
   mutable std::vector<TetId> scratch_;
   mutable std::vector<TetId> old_slots_;  // scratch of exchanged_share
   mutable std::vector<VertexId> old_vertices_;
