@@ -1262,6 +1262,13 @@ bool Triangulation::conflict_with(const VertexId q[4], VertexId x) const {
                                   weight(x), x) > 0;
 }
 
+Triangulation::Placement Triangulation::place(VertexId v, const Vec3& p, double w) {
+  const Placement old{points_[v], weight(v)};
+  points_[v] = p;
+  if (weighted_) weights_[v] = w;
+  return old;
+}
+
 // The move re-cones a region when v's new place (p, w) sees it all: the
 // region is v's star plus every tetrahedron around it that (p, w) is in
 // conflict with, and the cone from (p, w) over its boundary replaces it when
@@ -1275,10 +1282,7 @@ bool Triangulation::conflict_with(const VertexId q[4], VertexId x) const {
 // removal's link triangulation.
 bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
   Scratch& S = *scratch_;  // S.star: v's star, without infinite tetrahedra
-  const Vec3 old_p = points_[v];
-  const double old_w = weight(v);
-  points_[v] = p;
-  if (weighted_) weights_[v] = w;
+  const Placement old = place(v, p, w);
   uint8_t* mark = mark_.data();
   cavity_.assign(S.star.begin(), S.star.end());
   for (TetId t : cavity_) mark[t] = kIn;
@@ -1368,8 +1372,7 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
     // Outer tetrahedra tested before the search stopped.
     for (TetId c : cavity_)
       for (int f = 0; f < 4; ++f) mark[tets_[8 * c + 4 + f] >> 2] = 0;
-    points_[v] = old_p;
-    if (weighted_) weights_[v] = old_w;
+    place(v, old.p, old.w);
     cavity_.clear();
     return false;
   }
@@ -1525,10 +1528,7 @@ void Triangulation::apply_flip23(const Flip23& fl) {
 // vertices take the general path.
 bool Triangulation::move_in_place(VertexId v, const Vec3& p, double w) {
   Scratch& S = *scratch_;  // S.star: v's star, without infinite tetrahedra
-  const Vec3 old_p = points_[v];
-  const double old_w = weight(v);
-  points_[v] = p;
-  if (weighted_) weights_[v] = w;
+  const Placement old = place(v, p, w);
   bool ok = true;
   for (TetId t : S.star) {
     const VertexId* q = &tets_[8 * t];
@@ -1551,8 +1551,7 @@ bool Triangulation::move_in_place(VertexId v, const Vec3& p, double w) {
     }
   }
   if (!ok) {
-    points_[v] = old_p;
-    if (weighted_) weights_[v] = old_w;
+    place(v, old.p, old.w);
     return false;
   }
   cavity_.assign(S.star.begin(), S.star.end());

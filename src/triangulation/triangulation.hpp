@@ -296,6 +296,13 @@ class Triangulation {
     tets_[8 * u + 4 + g] = 4 * t + uint32_t(f);
   }
   void remove_impl(VertexId v);
+  // Puts v at (p, w) (the weight only in a weighted triangulation) and
+  // returns where it was: the two local move paths try a place and go back.
+  struct Placement {
+    Vec3 p;
+    double w;
+  };
+  Placement place(VertexId v, const Vec3& p, double w);
   bool move_in_place(VertexId v, const Vec3& p, double w);
   bool move_by_recone(VertexId v, const Vec3& p, double w);
   struct Flip23 {
