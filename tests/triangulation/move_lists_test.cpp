@@ -11,8 +11,10 @@
 #include <array>
 #include <random>
 #include <set>
+#include <utility>
 #include <vector>
 
+#include "triangulation/random_points.hpp"
 #include "triangulation/triangulation.hpp"
 
 namespace tessa::triangulation {
@@ -21,13 +23,7 @@ namespace {
 using geometry::Vec3;
 using Quad = std::array<VertexId, 4>;
 
-std::vector<Vec3> random_cube(size_t n, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<Vec3> p(n);
-  for (auto& q : p) q = {u(rng), u(rng), u(rng)};
-  return p;
-}
+using test::random_cube;
 
 Quad vertices_of(const Triangulation& t, TetId c) {
   return {t.vertex(c, 0), t.vertex(c, 1), t.vertex(c, 2), t.vertex(c, 3)};
@@ -140,30 +136,39 @@ Triangulation build(const std::vector<Vec3>& pts, const std::vector<double>& wei
 
 constexpr size_t kPoints = 150;
 
+// n moves of random active vertices, each to the point and weight `to(v,
+// rng)` gives, checked by move_and_check; stops at a fatal failure.
+template <class To>
+MoveCounts move_randomly(Triangulation& t, uint64_t seed, int n, To to) {
+  std::mt19937_64 rng(seed);
+  MoveCounts counts;
+  for (int k = 0; k < n; ++k) {
+    const VertexId v = random_active(t, rng, kPoints);
+    const auto [p, w] = to(v, rng);
+    move_and_check(t, v, p, w, counts);
+    if (::testing::Test::HasFatalFailure()) break;
+  }
+  return counts;
+}
+
 TEST(MoveLists, TinyMovesKeepTheStarAndListIt) {
   Triangulation t = build(random_cube(kPoints, 5), {});
-  std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1e-6, 1e-6);
-  MoveCounts counts;
-  for (int k = 0; k < 150; ++k) {
-    const VertexId v = random_active(t, rng, kPoints);
-    move_and_check(t, v, t.point(v) + Vec3{u(rng), u(rng), u(rng)}, 0.0, counts);
-    if (HasFatalFailure()) return;
-  }
+  const MoveCounts counts = move_randomly(t, 11, 150, [&](VertexId v, std::mt19937_64& rng) {
+    return std::pair{Vec3(t.point(v) + Vec3{u(rng), u(rng), u(rng)}), double(0.0)};
+  });
+  if (HasFatalFailure()) return;
   // Nearly all of them keep the combinatorics.
   EXPECT_GT(counts.kept_combinatorics, 120u);
 }
 
 TEST(MoveLists, SmallMovesUnweighted) {
   Triangulation t = build(random_cube(kPoints, 6), {});
-  std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> u(-0.02, 0.02);
-  MoveCounts counts;
-  for (int k = 0; k < 200; ++k) {
-    const VertexId v = random_active(t, rng, kPoints);
-    move_and_check(t, v, t.point(v) + Vec3{u(rng), u(rng), u(rng)}, 0.0, counts);
-    if (HasFatalFailure()) return;
-  }
+  const MoveCounts counts = move_randomly(t, 12, 200, [&](VertexId v, std::mt19937_64& rng) {
+    return std::pair{Vec3(t.point(v) + Vec3{u(rng), u(rng), u(rng)}), double(0.0)};
+  });
+  if (HasFatalFailure()) return;
   // Both kinds occur.
   EXPECT_GT(counts.kept_combinatorics, 0u);
   EXPECT_GT(counts.changed_combinatorics, 0u);
@@ -172,15 +177,12 @@ TEST(MoveLists, SmallMovesUnweighted) {
 
 TEST(MoveLists, LargeMovesUnweighted) {
   Triangulation t = build(random_cube(kPoints, 7), {});
-  std::mt19937_64 rng(13);
   // Anywhere in and around the cube: vertices join and leave the hull.
   std::uniform_real_distribution<double> u(-0.3, 1.3);
-  MoveCounts counts;
-  for (int k = 0; k < 150; ++k) {
-    const VertexId v = random_active(t, rng, kPoints);
-    move_and_check(t, v, {u(rng), u(rng), u(rng)}, 0.0, counts);
-    if (HasFatalFailure()) return;
-  }
+  const MoveCounts counts = move_randomly(t, 13, 150, [&](VertexId, std::mt19937_64& rng) {
+    return std::pair{Vec3{u(rng), u(rng), u(rng)}, 0.0};
+  });
+  if (HasFatalFailure()) return;
   EXPECT_GT(counts.changed_combinatorics, 140u);
 }
 
@@ -244,14 +246,11 @@ TEST(MoveLists, EveryPathGivesTheTriangulationOfThePoints) {
 TEST(MoveLists, SmallMovesWeighted) {
   Triangulation t = build(random_cube(kPoints, 8), random_weights(kPoints, kMaxWeight, 1));
   ASSERT_TRUE(t.is_weighted());
-  std::mt19937_64 rng(14);
   std::uniform_real_distribution<double> u(-0.02, 0.02), w(0.0, kMaxWeight);
-  MoveCounts counts;
-  for (int k = 0; k < 200; ++k) {
-    const VertexId v = random_active(t, rng, kPoints);
-    move_and_check(t, v, t.point(v) + Vec3{u(rng), u(rng), u(rng)}, w(rng), counts);
-    if (HasFatalFailure()) return;
-  }
+  const MoveCounts counts = move_randomly(t, 14, 200, [&](VertexId v, std::mt19937_64& rng) {
+    return std::pair{Vec3(t.point(v) + Vec3{u(rng), u(rng), u(rng)}), double(w(rng))};
+  });
+  if (HasFatalFailure()) return;
   EXPECT_GT(counts.kept_combinatorics, 0u);
   EXPECT_GT(counts.changed_combinatorics, 0u);
 }
@@ -260,14 +259,11 @@ TEST(MoveLists, WeightChangesOnly) {
   // The exuder's move: the point stays, the weight grows (from zero: the
   // triangulation becomes weighted on the first one).
   Triangulation t = build(random_cube(kPoints, 9), {});
-  std::mt19937_64 rng(15);
   std::uniform_real_distribution<double> w(0.0, 4 * kMaxWeight);
-  MoveCounts counts;
-  for (int k = 0; k < 150; ++k) {
-    const VertexId v = random_active(t, rng, kPoints);
-    move_and_check(t, v, t.point(v), w(rng), counts);
-    if (HasFatalFailure()) return;
-  }
+  const MoveCounts counts = move_randomly(t, 15, 150, [&](VertexId v, std::mt19937_64& rng) {
+    return std::pair{Vec3(t.point(v)), double(w(rng))};
+  });
+  if (HasFatalFailure()) return;
   EXPECT_TRUE(t.is_weighted());
   EXPECT_GT(counts.kept_combinatorics, 0u);
   EXPECT_GT(counts.changed_combinatorics, 0u);
@@ -275,14 +271,11 @@ TEST(MoveLists, WeightChangesOnly) {
 
 TEST(MoveLists, LargeMovesWeighted) {
   Triangulation t = build(random_cube(kPoints, 10), random_weights(kPoints, kMaxWeight, 2));
-  std::mt19937_64 rng(16);
   std::uniform_real_distribution<double> u(-0.3, 1.3), w(0.0, kMaxWeight);
-  MoveCounts counts;
-  for (int k = 0; k < 150; ++k) {
-    const VertexId v = random_active(t, rng, kPoints);
-    move_and_check(t, v, {u(rng), u(rng), u(rng)}, w(rng), counts);
-    if (HasFatalFailure()) return;
-  }
+  const MoveCounts counts = move_randomly(t, 16, 150, [&](VertexId, std::mt19937_64& rng) {
+    return std::pair{Vec3({u(rng), u(rng), u(rng)}), double(w(rng))};
+  });
+  if (HasFatalFailure()) return;
   EXPECT_GT(counts.changed_combinatorics, 140u);
 }
 

@@ -16,6 +16,7 @@
 #include "geometry/constructions.hpp"
 #include "geometry/predicates.hpp"
 #include "tessa/error.hpp"
+#include "triangulation/random_points.hpp"
 
 namespace tessa::triangulation {
 
@@ -31,24 +32,8 @@ namespace {
 using geometry::Vec3;
 using Tet = std::array<VertexId, 4>;
 
-std::vector<Vec3> random_cube(size_t n, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<Vec3> p(n);
-  for (auto& q : p) q = {u(rng), u(rng), u(rng)};
-  return p;
-}
-
-std::vector<Vec3> random_sphere(size_t n, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<Vec3> p(n);
-  for (auto& q : p) {
-    Vec3 v{g(rng), g(rng), g(rng)};
-    q = v / norm(v);
-  }
-  return p;
-}
+using test::random_cube;
+using test::random_sphere;
 
 std::vector<Vec3> grid(int n) {
   std::vector<Vec3> p;
