@@ -55,7 +55,8 @@ class Mover {
   // Surface vertices whose facets lie on more than one patch sit near a curve
   // where surfaces meet, which is not protected yet: the smoothers leave them
   // (their averaged targets drag the junction along the patch: 2-3% of a
-  // subdomain's volume on torus+sphere).
+  // subdomain's volume on torus+sphere), and their surface neighbours too
+  // (smoother.cpp).
   bool movable(VertexId v) const {
     const int d = r_.vertex_dimension(v);
     return d == 3 || (d == 2 && on_one_patch(v));

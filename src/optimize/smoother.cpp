@@ -12,9 +12,10 @@
 //   centres of the complex's facets), which minimizes the same error over the
 //   Voronoi cells.
 // Surface vertices move in their tangent plane and are projected back on
-// their surface. A move is kept when no tetrahedron it creates is worse than
-// the worst angle of the mesh before the smoother started (so the minimum
-// never gets worse); a refused move is tried once more at half the length.
+// their surface; those next to a curve where patches meet stay (smoothable).
+// A move is kept when no tetrahedron it creates is worse than the worst angle
+// of the mesh before the smoother started (so the minimum never gets worse);
+// a refused move is tried once more at half the length.
 #include <algorithm>
 #include <cmath>
 
@@ -117,6 +118,31 @@ Vec3 lloyd_target(const Mover& m, VertexId v, bool& ok, std::vector<TetId>& ring
   return ok ? sum * (1 / volume) : p;
 }
 
+// The vertices a smoother may move: those Mover::movable allows, less the
+// surface vertices next to a junction vertex (one whose facets lie on
+// several patches) when the run starts. The junction vertices stay, and so
+// does the ring of facets around them: a neighbour sliding along its patch
+// drags the facets that meet at the unprotected curve, and with them the
+// volume between subdomains. On the tests' coarse torus+sphere mesh whole
+// runs took 0.84% (ODT) and 1.53% (Lloyd) of the smallest subdomain's volume
+// with those neighbours free, 0.1% with them held; on torus+sphere at
+// s = 0.2 the tetrahedra with an angle under 10 degrees after ODT fell from
+// 559 to 382 (Lloyd: 631 to 472), in less than half the time.
+std::vector<uint8_t> smoothable(const Mover& m) {
+  const auto& tri = m.tri();
+  std::vector<uint8_t> may(tri.vertex_capacity(), 0);
+  for (VertexId v = 0; v < may.size(); ++v) may[v] = tri.is_active(v) && m.movable(v);
+  std::vector<VertexId> around;
+  for (VertexId v = 0; v < may.size(); ++v) {
+    if (!tri.is_active(v) || !m.on_surface(v) || m.on_one_patch(v)) continue;
+    around.clear();
+    tri.adjacent_vertices(v, around);
+    for (VertexId u : around)
+      if (u != triangulation::kGhost && m.on_surface(u)) may[u] = 0;
+  }
+  return may;
+}
+
 }  // namespace
 
 OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
@@ -133,11 +159,13 @@ OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
                              : o.time_limit > 0         ? INT32_MAX
                                                         : kDefaultMaxIterations;
   // Vertices of the mesh that may move.
+  const std::vector<uint8_t> may = smoothable(m);
+  auto may_move = [&](VertexId v) { return v < may.size() && may[v]; };
   std::vector<uint8_t> active(tri.vertex_capacity(), 0);
   tri.for_each_finite_tet([&](TetId t) {
     if (!m.in_mesh(t)) return;
     for (int i = 0; i < 4; ++i)
-      if (m.movable(tri.vertex(t, i))) active[tri.vertex(t, i)] = 1;
+      if (may_move(tri.vertex(t, i))) active[tri.vertex(t, i)] = 1;
   });
   std::vector<std::pair<VertexId, Vec3>> moves;
   struct LastMove {
@@ -220,7 +248,7 @@ OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
       around.clear();
       tri.adjacent_vertices(v, around);
       for (VertexId u : around)
-        if (u != triangulation::kGhost && m.movable(u)) active[u] = 1;
+        if (u != triangulation::kGhost && may_move(u)) active[u] = 1;
     }
     // Converged when no kept move was longer than `convergence` times the
     // vertex's shortest edge (refused moves do not count: those vertices
