@@ -11,15 +11,15 @@
 //   Voronoi face is cut where its edges cross the surface, at the surface
 //   centres of the complex's facets), which minimizes the same error over the
 //   Voronoi cells.
-// Surface vertices move in their tangent plane and are projected back on
-// their surface; those next to a curve where patches meet stay (smoothable).
+// Surface vertices move in their tangent plane, for ODT only part of the way
+// (odt_target), and are projected back on their surface; those next to a
+// curve where patches meet stay (smoothable).
 // A move is kept when no tetrahedron it creates is worse than the worst angle
 // of the mesh before the smoother started (so the minimum never gets worse);
 // a refused move is tried once more at half the length.
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/constructions.hpp"
 #include "optimize/optimizers.hpp"
 #include "optimize/run_clock.hpp"
 
@@ -29,38 +29,20 @@ namespace {
 
 constexpr int kDefaultMaxIterations = 1000;
 
-// On a surface, the 2D analogue: the area-weighted mean of the circumcentres
-// of the vertex's facets in the complex (on its own patch). The circumcentres
-// of the flat tetrahedra along the boundary lie far off, so the volume rule
-// would throw surface vertices about.
-Vec3 surface_odt_target(const Mover& m, VertexId v, bool& ok) {
-  const auto& tri = m.tri();
-  const auto& c = m.complex();
-  Vec3 sum{0, 0, 0};
-  double area = 0;
-  for (TetId t : m.star(v)) {
-    if (!c.complex_mask(t)) continue;
-    const int lt = std::max(c.label(t), 0);
-    for (int f = 0; f < 4; ++f) {
-      if (!c.in_complex(t, f) || tri.vertex(t, f) == v) continue;
-      if (lt <= std::max(c.label(tri.neighbor(t, f)), 0)) continue;  // once per facet
-      if (c.facet(t, f).patch != c.vertex_index(v)) continue;
-      const Vec3& a = tri.point(tri.vertex(t, triangulation::kFacet[f][0]));
-      const Vec3& b = tri.point(tri.vertex(t, triangulation::kFacet[f][1]));
-      const Vec3& d = tri.point(tri.vertex(t, triangulation::kFacet[f][2]));
-      const auto z = geometry::weighted_circumcenter(a, 0, b, 0, d, 0);
-      if (!z) continue;
-      const double ar = norm(cross(b - a, d - a));
-      sum = sum + ar * *z;
-      area += ar;
-    }
-  }
-  ok = area > 0;
-  return ok ? sum * (1 / area) : tri.point(v);
-}
+// A surface vertex goes kSurfaceOdtStep of the way to the same target (the
+// caller keeps the tangential part of the step and projects the result back
+// on the surface). The circumcentres of the flat tetrahedra along the
+// boundary lie far off and swing as the vertex moves; their volumes weigh
+// them little, and the shorter step keeps the vertex from going round in
+// cycles (at the full step ODT ran to its iteration limit on torus+sphere).
+// Against the 2D analogue (the area-weighted mean of the circumcentres of the
+// vertex's facets, which evens out the facets but not the tetrahedra under
+// them), on torus+sphere at the sizes 0.16-0.3 the tetrahedra with an angle
+// under 10 degrees after ODT fell by 18-36% (382 to 271 at s = 0.2; CGAL's
+// ODT: 247), for 11% more time; on the sphere at s = 0.1, from 8 to 3.
+constexpr double kSurfaceOdtStep = 0.3;
 
 Vec3 odt_target(const Mover& m, VertexId v, bool& ok) {
-  if (m.on_surface(v)) return surface_odt_target(m, v, ok);
   const auto& tri = m.tri();
   Vec3 sum{0, 0, 0};
   double volume = 0;
@@ -74,7 +56,9 @@ Vec3 odt_target(const Mover& m, VertexId v, bool& ok) {
     volume += vol;
   }
   ok = volume > 0;
-  return ok ? sum * (1 / volume) : tri.point(v);
+  if (!ok) return tri.point(v);
+  const Vec3 target = sum * (1 / volume);
+  return m.on_surface(v) ? tri.point(v) + kSurfaceOdtStep * (target - tri.point(v)) : target;
 }
 
 Vec3 lloyd_target(const Mover& m, VertexId v, bool& ok, std::vector<TetId>& ring,
@@ -125,9 +109,9 @@ Vec3 lloyd_target(const Mover& m, VertexId v, bool& ok, std::vector<TetId>& ring
 // drags the facets that meet at the unprotected curve, and with them the
 // volume between subdomains. On the tests' coarse torus+sphere mesh whole
 // runs took 0.84% (ODT) and 1.53% (Lloyd) of the smallest subdomain's volume
-// with those neighbours free, 0.1% with them held; on torus+sphere at
-// s = 0.2 the tetrahedra with an angle under 10 degrees after ODT fell from
-// 559 to 382 (Lloyd: 631 to 472), in less than half the time.
+// with those neighbours free, 0.1% with them held; and on torus+sphere at
+// s = 0.2 Lloyd then left 472 tetrahedra with an angle under 10 degrees
+// instead of 631, in less than half the time.
 std::vector<uint8_t> smoothable(const Mover& m) {
   const auto& tri = m.tri();
   std::vector<uint8_t> may(tri.vertex_capacity(), 0);
