@@ -9,10 +9,12 @@
 // tried for real: a move is kept only if the tetrahedra it creates are all
 // better than the worst angle around the vertex before (mover.hpp). Gradient
 // steps grow while their prediction improves; from the third pass at a bound
-// on, the few slivers left get more random directions and real tries.
+// on, the few slivers left get more random directions and real tries, and
+// then blind tries (below).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <queue>
 
 #include "optimize/optimizers.hpp"
@@ -28,6 +30,23 @@ constexpr double kAutoStep = 1.0;  // degrees the automatic bound rises by per p
 constexpr double kAutoMax = 40.0;  // the automatic bound stops here
 constexpr int kMaxPasses = 8;      // passes at one bound
 constexpr int kEffortPass = 3;     // from this pass at a bound on, more candidates
+// Blind tries, in the effort passes only, once the predicted candidates
+// failed: real moves in random (tangent) directions, of lengths between
+// kBlindShortest and kBlindLongest times the vertex's shortest edge
+// (log-uniform), taking the four vertices in turn, kBlindTries in all. A
+// sliver's four vertices are nearly cospherical, so a small move often flips
+// it out of the triangulation, and a long one leaves the star's kernel; the
+// predictions keep the star's combinatorics and see neither. After the
+// first passes on torus + sphere (s = 0.2), brute force over 576 real moves
+// per vertex found kept moves for a vertex of every sliver left, for most
+// of them moves no prediction had ranked above the sliver. Over 21 facet
+// sizes from 0.16 to 0.3 on torus + sphere the final minimum (after
+// exudation) went from 8.3-15.0 degrees (mean 13.4, 15 at 3 sizes) to 15.0
+// at every size, for -5% to +11% of the perturbation's instructions (4
+// sizes measured). Uniform lengths in [0.03, 0.6] left 3 of the 21 sizes
+// below 15; 48 tries of those, 3 of 11.
+constexpr int kBlindTries = 96;
+constexpr double kBlindShortest = 0.01, kBlindLongest = 0.6;
 // Largest share of the changed region's volume a move of a vertex with facets
 // on several patches may pass between subdomains (Mover::try_move). On
 // torus+sphere with ODT and Lloyd first (which alone move 0.9% of the inner
@@ -41,9 +60,9 @@ class Perturber {
 
   // Tries to raise the smallest angle of t by moving one of its vertices.
   bool improve(TetId t);
-  // Candidates tried for real per kind, and random directions per vertex:
-  // raised for the few slivers the first passes leave.
-  int max_tries = 3, random_directions = 8;
+  // Candidates tried for real per kind, random directions per vertex, and
+  // blind tries: raised for the few slivers the first passes leave.
+  int max_tries = 3, random_directions = 8, blind_tries = 0;
 
  private:
   struct Candidate {
@@ -52,6 +71,11 @@ class Perturber {
     Vec3 p;
   };
   void candidates_for(VertexId v, bool random, double before, std::vector<Candidate>& out);
+  // A step of `length` times v's shortest edge in direction d (tangent for
+  // a surface vertex), projected back on the surface; nullopt when v has no
+  // normal or the projection fails.
+  std::optional<Vec3> step(VertexId v, Vec3 d, double length) const;
+  bool try_at(VertexId v, const Vec3& q, double before);
   double uniform() {  // splitmix64 -> [0, 1)
     uint64_t z = (rng_ += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -174,13 +198,37 @@ bool Perturber::improve(TetId t) {
         if (!s) continue;
         q = *s;
       }
-      // A vertex near a junction of patches drags the other patches' facets
-      // along: it may not pass much volume between subdomains.
-      const double cap = m_.on_one_patch(c.v) ? INFINITY : kJunctionExchange;
-      if (m_.try_move(c.v, q, m_.tri().weight(c.v), before[i], false, nullptr, cap)) return true;
+      if (try_at(c.v, q, before[i])) return true;
     }
   }
+  for (int k = 0; k < blind_tries; ++k) {
+    const int i = k % 4;
+    if (!m_.perturbable(vs[i])) continue;
+    const double length = kBlindShortest * std::pow(kBlindLongest / kBlindShortest, uniform());
+    const auto q = step(vs[i], random_unit(), length);
+    if (q && try_at(vs[i], *q, before[i])) return true;
+  }
   return false;
+}
+
+std::optional<Vec3> Perturber::step(VertexId v, Vec3 d, double length) const {
+  const double L = m_.shortest_edge(v);
+  if (!(L > 0) || !std::isfinite(L)) return std::nullopt;
+  const Vec3 p = m_.tri().point(v);
+  if (!m_.on_surface(v)) return p + (length * L) * d;
+  const auto n = m_.normal(v);
+  if (!n) return std::nullopt;
+  d = d - dot(d, *n) * *n;
+  const double dn = norm(d);
+  if (!(dn > 1e-3)) return std::nullopt;
+  return m_.project(v, p + (length * L / dn) * d, *n, 0.5 * L);
+}
+
+bool Perturber::try_at(VertexId v, const Vec3& q, double before) {
+  // A vertex near a junction of patches drags the other patches' facets
+  // along: it may not pass much volume between subdomains.
+  const double cap = m_.on_one_patch(v) ? INFINITY : kJunctionExchange;
+  return m_.try_move(v, q, m_.tri().weight(v), before, false, nullptr, cap);
 }
 
 }  // namespace
@@ -197,18 +245,24 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
   double bound = automatic ? std::floor(rep.min_dihedral_before) + kAutoStep : o.sliver_bound;
   const auto& tri = m.tri();
   // A tetrahedron that could not be improved is tried again only once one of
-  // its vertices has seen a change (a kept move around it): per slot the
-  // version and the move count at the failure, per vertex the move count of
-  // its last change.
+  // its vertices has seen a change (a kept move around it), or in a pass
+  // that tries harder: per slot the version, the move count and the effort
+  // (random directions) at the failure, per vertex the move count of its
+  // last change. Without the effort, slivers that failed in the first
+  // passes and whose neighbours then stayed were never given the effort
+  // passes' tries (on torus + sphere at s = 0.17 two were left at 13.3
+  // degrees that blind tries fix).
   struct Failure {
     uint32_t version = UINT32_MAX;
     size_t at = 0;
+    int effort = 0;
   };
   std::vector<Failure> failed;
   std::vector<size_t> changed(tri.vertex_capacity(), 0);
   size_t kept_total = 0;
   auto may_retry = [&](TetId t, uint32_t version) {
     if (failed.size() <= t || failed[t].version != version) return true;
+    if (failed[t].effort < P.random_directions) return true;
     for (int i = 0; i < 4; ++i)
       if (changed[tri.vertex(t, i)] > failed[t].at) return true;
     return false;
@@ -227,9 +281,11 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
     if (passes_at_bound + 1 >= kEffortPass) {
       P.max_tries = 8;
       P.random_directions = 16;
+      P.blind_tries = kBlindTries;
     } else {
       P.max_tries = 3;
       P.random_directions = 8;
+      P.blind_tries = 0;
     }
     ++passes_at_bound;
     SliverQueue queue(m);
@@ -263,7 +319,7 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
         queue.offer_created(bound);
       } else {
         if (failed.size() <= s.t) failed.resize(tri.tet_capacity());
-        failed[s.t] = {s.version, kept_total};
+        failed[s.t] = {s.version, kept_total, P.random_directions};
       }
     }
     rep.moves += kept;

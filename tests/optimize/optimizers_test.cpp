@@ -917,5 +917,19 @@ TEST(OptimizerSliverBound, PerturberReachesOrReportsItCannot) {
   }
 }
 
+// The slivers the first passes leave on torus + sphere are mostly flat
+// tetrahedra with four surface vertices, which a move removes by flipping
+// them away: the predictions (the star's combinatorics kept) miss that.
+// Without the blind tries of the later passes the perturber stopped at
+// 14.75 degrees here.
+TEST(OptimizerSliverBound, PerturberReachesItsDefaultBoundOnTorusSphere) {
+  const Case& c = get_case(Shape::torus_sphere);
+  Mesh m = before(Shape::torus_sphere);
+  const OptimizerReport r = perturb_mesh(m, *c.domain, PerturberOptions{});
+  EXPECT_EQ(r.stop, OptimizeStop::bound_reached) << to_string(r.stop);
+  EXPECT_GE(quality(m).dihedral_min, PerturberOptions{}.sliver_bound);
+  expect_valid(c, before(Shape::torus_sphere), m);
+}
+
 }  // namespace
 }  // namespace tessa
