@@ -71,9 +71,12 @@ class Perturber {
     Vec3 p;
   };
   void candidates_for(VertexId v, bool random, double before, std::vector<Candidate>& out);
+  // q itself for a volume vertex; for a surface vertex, q brought back on
+  // its surface along its normal, within half its shortest edge (nullopt
+  // when it has no normal or the projection fails).
+  std::optional<Vec3> placed(VertexId v, const Vec3& q) const;
   // A step of `length` times v's shortest edge in direction d (tangent for
-  // a surface vertex), projected back on the surface; nullopt when v has no
-  // normal or the projection fails.
+  // a surface vertex), placed.
   std::optional<Vec3> step(VertexId v, Vec3 d, double length) const;
   bool try_at(VertexId v, const Vec3& q, double before);
   double uniform() {  // splitmix64 -> [0, 1)
@@ -190,15 +193,8 @@ bool Perturber::improve(TetId t) {
       if (++tries > max_tries) break;
       int i = 0;
       while (vs[i] != c.v) ++i;
-      Vec3 q = c.p;
-      if (m_.on_surface(c.v)) {
-        const auto n = m_.normal(c.v);
-        if (!n) continue;
-        const auto s = m_.project(c.v, q, *n, 0.5 * m_.shortest_edge(c.v));
-        if (!s) continue;
-        q = *s;
-      }
-      if (try_at(c.v, q, before[i])) return true;
+      const auto q = placed(c.v, c.p);
+      if (q && try_at(c.v, *q, before[i])) return true;
     }
   }
   for (int k = 0; k < blind_tries; ++k) {
@@ -211,17 +207,25 @@ bool Perturber::improve(TetId t) {
   return false;
 }
 
+std::optional<Vec3> Perturber::placed(VertexId v, const Vec3& q) const {
+  if (!m_.on_surface(v)) return q;
+  const auto n = m_.normal(v);
+  if (!n) return std::nullopt;
+  return m_.project(v, q, *n, 0.5 * m_.shortest_edge(v));
+}
+
 std::optional<Vec3> Perturber::step(VertexId v, Vec3 d, double length) const {
   const double L = m_.shortest_edge(v);
   if (!(L > 0) || !std::isfinite(L)) return std::nullopt;
-  const Vec3 p = m_.tri().point(v);
-  if (!m_.on_surface(v)) return p + (length * L) * d;
-  const auto n = m_.normal(v);
-  if (!n) return std::nullopt;
-  d = d - dot(d, *n) * *n;
-  const double dn = norm(d);
-  if (!(dn > 1e-3)) return std::nullopt;
-  return m_.project(v, p + (length * L / dn) * d, *n, 0.5 * L);
+  if (m_.on_surface(v)) {
+    const auto n = m_.normal(v);
+    if (!n) return std::nullopt;
+    d = d - dot(d, *n) * *n;
+    const double dn = norm(d);
+    if (!(dn > 1e-3)) return std::nullopt;
+    d = d * (1 / dn);
+  }
+  return placed(v, m_.tri().point(v) + (length * L) * d);
 }
 
 bool Perturber::try_at(VertexId v, const Vec3& q, double before) {
@@ -247,22 +251,23 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
   // A tetrahedron that could not be improved is tried again only once one of
   // its vertices has seen a change (a kept move around it), or in a pass
   // that tries harder: per slot the version, the move count and the effort
-  // (random directions) at the failure, per vertex the move count of its
-  // last change. Without the effort, slivers that failed in the first
-  // passes and whose neighbours then stayed were never given the effort
-  // passes' tries (on torus + sphere at s = 0.17 two were left at 13.3
-  // degrees that blind tries fix).
+  // at the failure, per vertex the move count of its last change. Without
+  // the effort, slivers that failed in the first passes and whose
+  // neighbours then stayed were never given the harder passes' tries (on
+  // torus + sphere at s = 0.17 two were left at 13.3 degrees that blind
+  // tries fix).
   struct Failure {
     uint32_t version = UINT32_MAX;
     size_t at = 0;
-    int effort = 0;
+    bool effort = false;
   };
+  bool effort = false;  // this pass tries harder (from kEffortPass on)
   std::vector<Failure> failed;
   std::vector<size_t> changed(tri.vertex_capacity(), 0);
   size_t kept_total = 0;
   auto may_retry = [&](TetId t, uint32_t version) {
     if (failed.size() <= t || failed[t].version != version) return true;
-    if (failed[t].effort < P.random_directions) return true;
+    if (effort && !failed[t].effort) return true;
     for (int i = 0; i < 4; ++i)
       if (changed[tri.vertex(t, i)] > failed[t].at) return true;
     return false;
@@ -278,15 +283,10 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
     // The first passes fix most slivers cheaply; what is left (a few dozen)
     // is worth more candidates: on torus+sphere at sizes 0.16-0.3 this gains
     // 0.1-3.3 degrees (mean 0.9) of minimum at the same time, in all but one.
-    if (passes_at_bound + 1 >= kEffortPass) {
-      P.max_tries = 8;
-      P.random_directions = 16;
-      P.blind_tries = kBlindTries;
-    } else {
-      P.max_tries = 3;
-      P.random_directions = 8;
-      P.blind_tries = 0;
-    }
+    effort = passes_at_bound + 1 >= kEffortPass;
+    P.max_tries = effort ? 8 : 3;
+    P.random_directions = effort ? 16 : 8;
+    P.blind_tries = effort ? kBlindTries : 0;
     ++passes_at_bound;
     SliverQueue queue(m);
     queue.offer_all(bound);
@@ -319,7 +319,7 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
         queue.offer_created(bound);
       } else {
         if (failed.size() <= s.t) failed.resize(tri.tet_capacity());
-        failed[s.t] = {s.version, kept_total, P.random_directions};
+        failed[s.t] = {s.version, kept_total, effort};
       }
     }
     rep.moves += kept;
