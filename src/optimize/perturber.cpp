@@ -254,8 +254,8 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
   // at the failure, per vertex the move count of its last change. Without
   // the effort, slivers that failed in the first passes and whose
   // neighbours then stayed were never given the harder passes' tries (on
-  // torus + sphere at s = 0.17 two were left at 13.3 degrees that blind
-  // tries fix).
+  // torus + sphere at s = 0.17 that left two slivers, the worst at 13.3
+  // degrees, which blind tries fix).
   struct Failure {
     uint32_t version = UINT32_MAX;
     size_t at = 0;
