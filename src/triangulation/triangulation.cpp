@@ -95,6 +95,8 @@ struct Triangulation::Scratch {
   Vec3 journal_p;
   double journal_w = 0;
   bool journal_valid = false, journal_insert = false;
+  // A move's insertion step refuses to hide vertices (MoveHiding::refuse).
+  bool refuse_hiding = false;
   std::vector<FacetKey> journal_keys;
   std::vector<VertexId> recone_vertices;
   std::vector<VertexId> link;
@@ -712,6 +714,23 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
     for (const auto& b : S.boundary)
       for (int i = 0; i < 4; ++i)
         if (b.v[i] != kGhost) S.vertex_stamp[b.v[i]] = on_boundary;
+    if (S.refuse_hiding) {
+      const bool hides = std::any_of(cavity_.begin(), cavity_.end(), [&](TetId c) {
+        for (int i = 0; i < 4; ++i) {
+          const VertexId u = tets_[8 * c + i];
+          if (u != kGhost && S.vertex_stamp[u] != on_boundary) return true;
+        }
+        return false;
+      });
+      if (hides) {  // nothing changed yet
+        for (TetId c : cavity_) mark[c] = 0;
+        for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+        cavity_.clear();
+        vstate_[v] = VertexState::hidden;
+        ++n_hidden_;
+        return {kNoVertex, InsertStatus::rejected, 0};
+      }
+    }
     for (TetId c : cavity_)
       for (int i = 0; i < 4; ++i) {
         const VertexId u = tets_[8 * c + i];
@@ -1070,7 +1089,7 @@ void Triangulation::remove_impl(VertexId v) {
   last_tet_ = created_.empty() ? kNoTet : created_.front();
 }
 
-InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
+InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w, MoveHiding hiding) {
   if (!is_active(v))
     throw InputError("triangulation: cannot move vertex " + std::to_string(v) +
                      ": it is not a vertex of the triangulation");
@@ -1122,8 +1141,14 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   vstate_[v] = VertexState::pending;
   const TetId hint = last_tet_;
   S.journal_insert = true;
+  S.refuse_hiding = hiding == MoveHiding::refuse;
   const InsertResult r = insert_vertex(v, hint);
   S.journal_insert = false;
+  S.refuse_hiding = false;
+  if (hiding == MoveHiding::refuse && r.status != InsertStatus::inserted) {
+    restore_removed(v);
+    return InsertStatus::rejected;
+  }
   if (r.status != InsertStatus::inserted || r.hidden_vertices > 0) S.journal_valid = false;
   // insert_vertex set cavity_/created_ to its own step (and left them as the
   // removal's if v ended up hidden or a duplicate).
@@ -1147,6 +1172,52 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w) {
   cavity_.assign(removed.begin(), removed.end());
   created_.assign(created.begin(), created.end());
   return r.status;
+}
+
+// A move's insertion step changed nothing (v would be hidden, a duplicate or
+// hide vertices): the removal's tetrahedra go and v's star comes back from
+// the journal in its own slots, so that nothing outside the triangulation
+// (per-slot data of the complex) sees a change.
+void Triangulation::restore_removed(VertexId v) {
+  Scratch& S = *scratch_;
+  for (TetId t : S.created_first) kill_tet(t);
+  auto& star = S.removed_first;  // the star's slots (the journal's, in order)
+  std::sort(star.begin(), star.end());
+  for (const auto& r : S.journal) {
+    // The slot is dead, so it is in the free list: near its end, where the
+    // removal and the kills above put it.
+    auto it = std::find(free_tets_.rbegin(), free_tets_.rend(), r.slot);
+    if (it == free_tets_.rend())
+      throw InternalError("triangulation: slot " + std::to_string(r.slot) +
+                          " of a refused move is not free");
+    *it = free_tets_.back();
+    free_tets_.pop_back();
+    ++n_tets_;
+    mark_[r.slot] = 0;
+    std::memcpy(&tets_[8 * size_t(r.slot)], r.w, sizeof r.w);
+    bool infinite = false;
+    for (int j = 0; j < 4; ++j) {
+      if (r.w[j] == kGhost)
+        infinite = true;
+      else
+        vertex_tet_[r.w[j]] = r.slot;
+    }
+    n_infinite_tets_ += infinite;
+    for (int f = 0; f < 4; ++f) {
+      const uint32_t outer = r.w[4 + f];
+      if (!std::binary_search(star.begin(), star.end(), outer >> 2))
+        tets_[slot_index(outer)] = 4 * r.slot + uint32_t(f);
+    }
+  }
+  points_[v] = S.journal_p;
+  if (weighted_) weights_[v] = S.journal_w;
+  vstate_[v] = VertexState::active;
+  --n_hidden_;  // the failed insertion counted v as hidden
+  ++n_active_vertices_;
+  S.journal_valid = false;
+  cavity_.clear();
+  created_.clear();
+  last_tet_ = S.journal.front().slot;
 }
 
 void Triangulation::tets_before_move(std::vector<TetId>& slots,

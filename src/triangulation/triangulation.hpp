@@ -142,7 +142,14 @@ class Triangulation {
   // tetrahedra that are new or changed (ids may appear in both: slots are
   // reused). Moving a vertex back restores the same triangulation
   // (uniqueness), possibly with other tetrahedron ids.
-  InsertStatus move(VertexId v, const Vec3& p, double weight);
+  //
+  // With MoveHiding::refuse a move that would leave v hidden or a duplicate,
+  // or hide other vertices (possible with weights only), is refused instead:
+  // it returns rejected, leaves the triangulation as it was, tetrahedron ids
+  // included, and empties both lists.
+  enum class MoveHiding { allow, refuse };
+  InsertStatus move(VertexId v, const Vec3& p, double weight,
+                    MoveHiding hiding = MoveHiding::allow);
   InsertStatus move(VertexId v, const Vec3& p) { return move(v, p, weight(v)); }
   // Undoes the last move, which must have returned inserted and been the last
   // change: the same triangulation as before it (possibly in other slots),
@@ -296,6 +303,7 @@ class Triangulation {
     tets_[8 * u + 4 + g] = 4 * t + uint32_t(f);
   }
   void remove_impl(VertexId v);
+  void restore_removed(VertexId v);  // see move(): a refused general move
   // Puts v at (p, w) (the weight only in a weighted triangulation) and
   // returns where it was: the two local move paths try a place and go back.
   struct Placement {

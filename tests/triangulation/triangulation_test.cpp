@@ -384,6 +384,103 @@ TEST(Triangulation, MovesKeepIdsAndRegularity) {
   expect_globally_regular(t);
 }
 
+// Every slot's four vertices, and the set of vertices (the state a
+// refused move must leave as it was, ids included).
+std::vector<Tet> slots_of(const Triangulation& t) {
+  std::vector<Tet> s;
+  t.for_each_tet([&](TetId c) {
+    if (s.size() <= c) s.resize(size_t(c) + 1, Tet{kNoVertex, kNoVertex, kNoVertex, kNoVertex});
+    s[c] = {t.vertex(c, 0), t.vertex(c, 1), t.vertex(c, 2), t.vertex(c, 3)};
+  });
+  return s;
+}
+
+// A move that would hide a vertex: allowed, the triangulation loses it;
+// refused, nothing changes, not even a tetrahedron id.
+TEST(Triangulation, RefusedHidingMovesChangeNothing) {
+  const auto pts = random_cube(200, 31);
+  Triangulation base;
+  base.insert_bulk(pts, {}, 1, Triangulation::BulkIds::input);
+  auto interior = [&](VertexId x) {
+    std::vector<TetId> star;
+    base.incident_tets(x, star);
+    return std::none_of(star.begin(), star.end(), [&](TetId c) { return base.is_infinite(c); });
+  };
+  // Two neighbours inside the hull; the heavy one's weight is 0.3 times its
+  // squared shortest edge (the exuder's bound: nothing is hidden yet).
+  VertexId v = kNoVertex, u = kNoVertex;
+  for (VertexId x = 0; x < 200 && u == kNoVertex; ++x) {
+    if (!interior(x)) continue;
+    std::vector<TetId> star;
+    base.incident_tets(x, star);
+    for (TetId c : star)
+      for (int i = 0; i < 4 && u == kNoVertex; ++i)
+        if (base.vertex(c, i) != x && interior(base.vertex(c, i))) v = x, u = base.vertex(c, i);
+  }
+  ASSERT_NE(u, kNoVertex);
+  auto shortest2 = [&](VertexId x) {
+    std::vector<TetId> star;
+    base.incident_tets(x, star);
+    double best = INFINITY;
+    for (TetId c : star)
+      for (int i = 0; i < 4; ++i)
+        if (base.vertex(c, i) != x && base.vertex(c, i) != kGhost)
+          best = std::min(best, squared_distance(base.point(x), base.point(base.vertex(c, i))));
+    return best;
+  };
+  // Next to a heavy u, v is hidden; heavy next to u, v hides it.
+  for (const bool heavy_v : {false, true}) {
+    SCOPED_TRACE(heavy_v ? "v hides u" : "u hides v");
+    Triangulation t = base;
+    const VertexId heavy = heavy_v ? v : u;
+    ASSERT_EQ(
+        t.move(heavy, t.point(heavy), 0.3 * shortest2(heavy), Triangulation::MoveHiding::refuse),
+        InsertStatus::inserted);
+    ASSERT_TRUE(t.is_active(u) && t.is_active(v));
+    const Vec3 p = t.point(u) + 1e-3 * (t.point(v) - t.point(u));
+    const double w = t.weight(v);
+    const auto slots = slots_of(t);
+    const size_t n = t.number_of_vertices(), tets = t.number_of_tets();
+    ASSERT_EQ(t.move(v, p, w, Triangulation::MoveHiding::refuse), InsertStatus::rejected);
+    EXPECT_EQ(slots_of(t), slots);
+    EXPECT_EQ(t.number_of_vertices(), n);
+    EXPECT_EQ(t.number_of_tets(), tets);
+    EXPECT_TRUE(t.is_active(u) && t.is_active(v));
+    EXPECT_EQ(t.point(v), base.point(v));
+    EXPECT_EQ(t.weight(v), w);
+    EXPECT_TRUE(t.last_created_tets().empty() && t.last_removed_tets().empty());
+    const auto r = t.validate();
+    ASSERT_TRUE(r.ok) << r.message;
+    expect_globally_regular(t);
+    EXPECT_THROW(t.undo_move(), InternalError);  // nothing to undo
+    // The triangulation goes on working: an ordinary move, and its undo.
+    const Vec3 q = t.point(v) + 0.01 * (t.point(v) - t.point(u));
+    ASSERT_EQ(t.move(v, q, w, Triangulation::MoveHiding::refuse), InsertStatus::inserted);
+    t.undo_move();
+    EXPECT_TRUE(t.validate().ok);
+    EXPECT_EQ(tet_set(t), [&] {
+      std::set<Tet> s;
+      for (const Tet& x : slots)
+        if (x[0] != kNoVertex && std::find(x.begin(), x.end(), kGhost) == x.end()) {
+          Tet y = x;
+          std::sort(y.begin(), y.end());
+          s.insert(y);
+        }
+      return s;
+    }());
+    // Allowed, the same move hides a vertex.
+    const InsertStatus allowed = t.move(v, p, w);
+    if (heavy_v) {
+      EXPECT_EQ(allowed, InsertStatus::inserted);
+      EXPECT_FALSE(t.is_active(u));
+    } else {
+      EXPECT_EQ(allowed, InsertStatus::hidden);
+      EXPECT_FALSE(t.is_active(v));
+    }
+    EXPECT_TRUE(t.validate().ok);
+  }
+}
+
 TEST(Triangulation, AdjacencyQueries) {
   const auto pts = random_cube(400, 21);
   Triangulation t;
