@@ -227,13 +227,17 @@ std::optional<Vec3> Mover::project(VertexId v, const Vec3& p, const Vec3& n, dou
   return s->point;
 }
 
-void Mover::apply(VertexId v, const Vec3& p, double w) {
-  const auto status = tri_.move(v, p, w);
+bool Mover::apply(VertexId v, const Vec3& p, double w) {
+  // With weights a move may hide a vertex (the moved one, or one it comes
+  // close to): such a move is refused, the triangulation unchanged.
+  const auto status = tri_.move(v, p, w, triangulation::Triangulation::MoveHiding::refuse);
+  if (status == triangulation::InsertStatus::rejected) return false;
   forget_stars();
   if (status != triangulation::InsertStatus::inserted)
     throw InternalError("optimizer: vertex " + std::to_string(v) +
                         " left the triangulation when moved (hidden or duplicate)");
   r_.relabel_after_move();
+  return true;
 }
 
 double Mover::created_min() const {
@@ -328,7 +332,10 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
   // The angles need the labels only: a move they refuse is undone before the
   // facets are computed (most refusals), and restoring the labels costs no
   // oracle call.
-  apply(v, p, w);
+  if (!apply(v, p, w)) {
+    ++undone_;
+    return false;
+  }
   const double m = created_min();
   if (created_min_out) *created_min_out = m;
   bool good = allow_equal ? m >= must_beat : m > must_beat;

@@ -87,7 +87,8 @@ class Mover {
   // With `max_exchange` finite, the move is also undone when it passes more
   // than that share of the changed region's volume from one subdomain (or
   // the outside) to another: half the sum over labels of |volume after -
-  // volume before|.
+  // volume before|. A move that would hide a vertex (the moved one, or one
+  // it comes close to: weights) is refused before anything changes.
   bool try_move(VertexId v, const Vec3& p, double w, double must_beat, bool allow_equal = false,
                 double* created_min = nullptr, double max_exchange = INFINITY);
 
@@ -105,7 +106,7 @@ class Mover {
   // The share of the changed region's volume the last move passed between
   // labels (see try_move); between relabelling and the facets' update.
   double exchanged_share(VertexId moved) const;
-  void apply(VertexId v, const Vec3& p, double w);
+  bool apply(VertexId v, const Vec3& p, double w);  // false: refused, nothing changed
 
   mesher::Refiner& r_;
   triangulation::Triangulation& tri_;

@@ -115,6 +115,42 @@ TEST(Mover, RefusedMoveRestoresTheComplex) {
   EXPECT_EQ(facets(after), facets(before));
 }
 
+// With weights a move can hide a vertex: next to a weighted neighbour a
+// volume vertex is refused (it used to throw InternalError), and the
+// complex is left as it was.
+TEST(Mover, MoveThatWouldHideAVertexIsRefused) {
+  const auto ref =
+      refined(make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2}),
+              0.25, 0.05, 0.25);
+  mesher::Refiner& r = *ref->refiner;
+  Mover m(r);
+  std::vector<triangulation::VertexId> around;
+  size_t refused = 0;
+  for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity() && refused < 5; ++v) {
+    if (!m.tri().is_active(v) || m.complex().vertex_dimension(v) != 3) continue;
+    around.clear();
+    m.tri().adjacent_vertices(v, around);
+    triangulation::VertexId u = triangulation::kNoVertex;
+    for (auto x : around)
+      if (x != triangulation::kGhost && m.complex().vertex_dimension(x) == 3) u = x;
+    if (u == triangulation::kNoVertex) continue;
+    // u heavy (the exuder's largest weight; any angle accepted), then v
+    // moved right next to it.
+    const double w = 0.3 * m.shortest_edge(u) * m.shortest_edge(u);
+    if (!m.try_move(u, m.tri().point(u), w, -1)) continue;
+    const Mesh before = r.extract();
+    const Vec3 p = m.tri().point(u) + 1e-3 * (m.tri().point(v) - m.tri().point(u));
+    ASSERT_FALSE(m.try_move(v, p, 0, -1)) << "vertex " << v;
+    ASSERT_TRUE(m.tri().is_active(v) && m.tri().is_active(u));
+    ASSERT_TRUE(m.tri().validate().ok);
+    const Mesh after = r.extract();
+    EXPECT_EQ(cells(after), cells(before));
+    EXPECT_EQ(facets(after), facets(before));
+    ++refused;
+  }
+  EXPECT_EQ(refused, 5u);
+}
+
 // A move that passes volume between subdomains is refused under a cap of
 // 1e-9 (of the region's volume: roundoff); moves inside one subdomain pass
 // none.
