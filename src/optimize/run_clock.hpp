@@ -20,15 +20,17 @@ class RunClock {
 
   // Called once per unit of work: true when the run must stop, with `why`
   // set (time limit, or the progress callback cancelled). Looks at the clock
-  // every 16 calls, or at every call with `now`.
+  // at the first call and every 16 calls after it, or at every call with
+  // `now` (a limit already spent stops the run before any work).
   bool tick(const ProgressCallback& progress, const char* stage, size_t vertices, OptimizeStop& why,
             bool now = false) {
-    if (!now && (++calls_ & 15) != 0) return false;
+    const size_t n = calls_++;
+    if (!now && (n & 15) != 0) return false;
     if (limit_ > 0 && seconds() > limit_) {
       why = OptimizeStop::time_limit;
       return true;
     }
-    if (progress && (now || (calls_ & 255) == 0) && !progress(stage, vertices, -1.0)) {
+    if (progress && (now || (n & 255) == 0) && !progress(stage, vertices, -1.0)) {
       why = OptimizeStop::cancelled;
       return true;
     }
