@@ -31,7 +31,7 @@ const char* to_string(OptimizeStop r);
 
 // What one optimizer did.
 struct OptimizerReport {
-  std::string name;  // "odt", "lloyd", "perturb", "exude"
+  std::string name;  // "odt", "lloyd", "pre-exude", "perturb", "exude"
   OptimizeStop stop = OptimizeStop::cannot_improve;
   double seconds = 0;
   size_t iterations = 0;  // smoother iterations, or passes over the slivers

@@ -36,7 +36,8 @@ struct SmootherOptions {
 // The sliver perturber: moves vertices of the tetrahedra whose smallest
 // dihedral angle is below sliver_bound (degrees), worst first, so as to raise
 // it, until none is left below the bound or no move improves one (passes are
-// repeated while they improve something). sliver_bound 0 means "as high as it
+// repeated while they improve something, and the harder passes run even
+// when the cheap first ones improve nothing). sliver_bound 0 means "as high as it
 // goes": the bound starts just above the worst angle and rises by 1 degree
 // while the passes at a bound still improve something, up to 40 degrees; it
 // gives the best meshes and takes far longer (minutes for 25,000 vertices),
@@ -51,13 +52,24 @@ struct PerturberOptions {
 // so that the tetrahedra whose smallest dihedral angle is below sliver_bound
 // leave the triangulation, worst first; a weight is kept only when it raises
 // the smallest angle around its vertex. sliver_bound 0 means 30 degrees.
+//
+// When the perturber runs too, the exuder also runs once before it (unless
+// pre_exude is false), on the tetrahedra below the perturber's bound (its
+// own when that is 0): a weight is much cheaper than a move, and removes
+// most slivers, so the perturber is left the few a weight cannot remove
+// (on the benchmark's sphere and torus + sphere, 2.1 and 3.3 times fewer
+// instructions for the same 15-degree minimum, docs/optimize.md). The two
+// runs share time_limit. The perturber keeps the weights (a move that would
+// hide a vertex is refused).
 struct ExuderOptions {
   bool enabled = true;
   double time_limit = 0;     // seconds; 0: none
   double sliver_bound = 18;  // degrees in [0, 90); 0: 30
+  bool pre_exude = true;     // also before the perturber, when both run
 };
 
-// Whatever is enabled runs in the order ODT, Lloyd, perturber, exuder.
+// Whatever is enabled runs in the order ODT, Lloyd, perturber, exuder, with
+// a first exudation before the perturber when both run (ExuderOptions).
 struct OptimizeOptions {
   SmootherOptions odt, lloyd;
   PerturberOptions perturb;

@@ -38,7 +38,8 @@ OptimizerReport perturb_mesh(Mesh& mesh, const Domain& domain, const PerturberOp
                              uint64_t seed = 1);
 OptimizerReport exude_mesh(Mesh& mesh, const Domain& domain, const ExuderOptions& options = {},
                            uint64_t seed = 1);
-// All that `options` enables, in the order ODT, Lloyd, perturb, exude.
+// All that `options` enables, in the order ODT, Lloyd, perturb, exude (with
+// a first exudation before the perturber when both run: ExuderOptions).
 void optimize_mesh(Mesh& mesh, const Domain& domain, const OptimizeOptions& options,
                    uint64_t seed = 1);
 

@@ -119,7 +119,7 @@ BuiltDomain build_domain(const DomainArgs& a) {
 struct OptimizerArgs {
   tessa::OptimizeOptions options;
   bool odt = false, lloyd = false, perturb = false, no_perturb = false, exude = false,
-       no_exude = false, none = false;
+       no_exude = false, no_pre_exude = false, none = false;
   struct Param {
     CLI::Option* option;
     const char* optimizer;  // "odt", "lloyd", "perturb", "exude"
@@ -128,7 +128,7 @@ struct OptimizerArgs {
 };
 
 constexpr const char* kOptimizerGroup =
-    "Optimizers (run in this order: ODT, Lloyd, perturb, exude)";
+    "Optimizers (run in this order: ODT, Lloyd, pre-exude, perturb, exude)";
 
 void add_smoother_options(CLI::App& cmd, OptimizerArgs& a, const char* name, const char* title,
                           bool& on, tessa::SmootherOptions& o) {
@@ -179,6 +179,10 @@ void add_optimizer_options(CLI::App& cmd, OptimizerArgs& a) {
                      a.options.exude.time_limit, a.options.exude.sliver_bound,
                      "degrees in [0, 90): the exuder removes the tetrahedra whose smallest "
                      "dihedral angle is below this (0: 30)");
+  cmd.add_flag("--no-pre-exude", a.no_pre_exude,
+               "do not exude before perturbing too (the default when both run: the "
+               "exuder's time limit is shared, its bound the perturber's)")
+      ->group(kOptimizerGroup);
   cmd.add_flag("--no-optimize", a.none, "run no optimizer at all")->group(kOptimizerGroup);
 }
 
@@ -231,6 +235,11 @@ tessa::OptimizeOptions optimize_options(const OptimizerArgs& a) {
   o.lloyd.enabled = a.lloyd;
   o.perturb.enabled = !a.none && !a.no_perturb;
   o.exude.enabled = !a.none && !a.no_exude;
+  o.exude.pre_exude = !a.no_pre_exude;
+  if (a.no_pre_exude && !(o.perturb.enabled && o.exude.enabled))
+    throw InputError(
+        "--no-pre-exude has no effect: the first exudation runs only with both "
+        "the perturber and the exuder");
   for (const OptimizerArgs::Param& p : a.params) {
     if (p.option->count() == 0) continue;
     const std::string opt = p.option->get_name();
@@ -413,7 +422,8 @@ int main(int argc, char** argv) {
       "('-' where function i is negative) names each subdomain. The output format follows\n"
       "the extension: .mesh (medit), .vtu, .msh (Gmsh 4.1), .off (boundary surface).\n"
       "After refinement the sliver perturber and the sliver exuder run unless --no-perturb,\n"
-      "--no-exude or --no-optimize; --odt and --lloyd add a smoother before them. A parameter\n"
+      "--no-exude or --no-optimize; --odt and --lloyd add a smoother before them. With both\n"
+      "the exuder also runs before the perturber (pre-exude; --no-pre-exude). A parameter\n"
       "of an optimizer that does not run is an error. Each optimizer that ran prints one line\n"
       "on stderr: why it stopped, its time, moves and the smallest dihedral angle before and\n"
       "after.");
@@ -459,7 +469,8 @@ int main(int argc, char** argv) {
       "The input is a medit .mesh file (as tessa mesh writes it). The domain options must\n"
       "describe the domain the mesh was made for, as they were given to tessa mesh: the\n"
       "optimizers keep surface vertices on its surfaces and label the tetrahedra by it.\n"
-      "Defaults as for tessa mesh: the sliver perturber and the sliver exuder, no smoother.\n"
+      "Defaults as for tessa mesh: the sliver exuder, the sliver perturber and the sliver\n"
+      "exuder again, no smoother.\n"
       "Each optimizer that ran prints one line on stderr. The output format follows the\n"
       "extension: .mesh (medit), .vtu, .msh (Gmsh 4.1), .off (boundary surface).");
   optimize->add_option("input", oa.input, "the mesh to optimize (medit .mesh)")->required();

@@ -326,6 +326,14 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
     kept_at_bound += kept;
     if (stopped) break;
     if (kept > 0 && passes_at_bound < kMaxPasses) continue;
+    // A cheap pass that kept nothing is followed by the harder ones all the
+    // same: after a first exudation only a few slivers are left, and the
+    // cheap tries can fail on all of them at once (the ellipsoid at facet
+    // size 0.07 stopped at 13.1 degrees after two passes).
+    if (!effort) {
+      passes_at_bound = kEffortPass - 1;
+      continue;
+    }
     // Slivers are left below the bound that no move improves: a fixed bound
     // ends here; the automatic one rises while passes still improved
     // something.

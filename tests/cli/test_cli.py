@@ -23,7 +23,7 @@ failures = []
 
 # One report line per optimizer that ran, e.g.
 # tessa: perturb: stopped: bound_reached (1.23 s, 456 moves, min dihedral 3.1 -> 12.4 deg)
-REPORT = re.compile(r"^tessa: (odt|lloyd|perturb|exude): stopped: "
+REPORT = re.compile(r"^tessa: (odt|lloyd|pre-exude|perturb|exude): stopped: "
                     r"(bound_reached|time_limit|converged|iteration_limit|cannot_improve|cancelled)"
                     r" \(\d+\.\d\d s, (\d+ iterations, )?\d+ moves, "
                     r"min dihedral -?\d+\.\d -> -?\d+\.\d deg\)$")
@@ -66,7 +66,7 @@ def report_names(p, args):
     """The optimizer names of the report lines on stderr; every such line well-formed."""
     names = []
     for line in p.stderr.splitlines():
-        m = re.match(r"^tessa: (odt|lloyd|perturb|exude): ", line)
+        m = re.match(r"^tessa: (odt|lloyd|pre-exude|perturb|exude): ", line)
         if m:
             check(REPORT.match(line), "%s: malformed report line %r" % (" ".join(args), line))
             names.append(m.group(1))
@@ -180,6 +180,8 @@ def test_bad_input(tmp):
         ["--no-optimize", "--perturb"],
         ["--perturb", "--no-perturb"],
         ["--exude", "--no-exude"],
+        ["--no-exude", "--no-pre-exude"],
+        ["--no-perturb", "--no-pre-exude"],
         ["--odt", "--odt-time-limit", "-1"],
         ["--odt", "--odt-time-limit", "nan"],
         ["--odt", "--odt-max-iterations", "-3"],
@@ -278,8 +280,8 @@ def test_readme_main_job(tmp):
     out = os.path.join(tmp, "sphere.mesh")
     args = ["mesh", "--shape", "sphere", "-o", out]
     p = run(args)
-    check(report_names(p, args) == ["perturb", "exude"],
-          "README job: want perturb and exude report lines: %r" % p.stderr)
+    check(report_names(p, args) == ["pre-exude", "perturb", "exude"],
+          "README job: want pre-exude, perturb and exude report lines: %r" % p.stderr)
     check(p.stdout.startswith("wrote " + out), "README job: no summary: %r" % p.stdout)
     meshcheck_sphere(out, "README job")
 
@@ -292,7 +294,7 @@ def test_mesh_optimizers_stats(tmp):
     p = run(args)
     stats = json_stats(p, args)
     names = [r.get("name") for r in stats.get("optimizers", [])]
-    check(names == ["odt", "perturb", "exude"], "mesh --odt: optimizers %r" % names)
+    check(names == ["odt", "pre-exude", "perturb", "exude"], "mesh --odt: optimizers %r" % names)
     check(report_names(p, args) == names, "mesh --odt: report lines %r" % p.stderr)
     for r in stats.get("optimizers", []):
         for key in ["stop", "seconds", "iterations", "moves", "min_dihedral_before",
@@ -312,10 +314,17 @@ def test_optimize_end_to_end(tmp):
     out = os.path.join(tmp, "optimized.mesh")
     args = ["optimize", raw, "--shape", "sphere", "-o", out]
     p = run(args)
-    check(report_names(p, args) == ["perturb", "exude"],
-          "optimize: want perturb and exude report lines: %r" % p.stderr)
+    check(report_names(p, args) == ["pre-exude", "perturb", "exude"],
+          "optimize: want pre-exude, perturb and exude report lines: %r" % p.stderr)
     check(p.stdout.startswith("wrote " + out), "optimize: no summary: %r" % p.stdout)
     meshcheck_sphere(out, "optimize")
+    # Without the first exudation.
+    out = os.path.join(tmp, "no_pre.mesh")
+    args = ["optimize", raw, "--shape", "sphere", "--no-pre-exude", "-o", out]
+    p = run(args)
+    check(report_names(p, args) == ["perturb", "exude"],
+          "optimize --no-pre-exude: want perturb and exude report lines: %r" % p.stderr)
+    meshcheck_sphere(out, "optimize --no-pre-exude")
     # --stats, a smoother alone, another format.
     out = os.path.join(tmp, "lloyd.vtu")
     args = ["optimize", raw, "--lloyd", "--lloyd-max-iterations", "3", "--no-perturb",

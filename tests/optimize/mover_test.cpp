@@ -216,10 +216,15 @@ TEST(Optimizers, CancelledByTheProgressCallback) {
     return std::string(stage) != "perturb" || ++calls < 3;
   };
   const Mesh m = make_mesh(*domain, c, o);
-  ASSERT_EQ(m.optimization.size(), 1u);
-  EXPECT_EQ(m.optimization[0].name, "perturb");
-  EXPECT_EQ(m.optimization[0].stop, OptimizeStop::cancelled);
-  EXPECT_GE(m.optimization[0].min_dihedral_after, m.optimization[0].min_dihedral_before);
+  // The first exudation ran to its end; the exuder does not run after the
+  // cancel.
+  ASSERT_EQ(m.optimization.size(), 2u);
+  EXPECT_EQ(m.optimization[0].name, "pre-exude");
+  EXPECT_NE(m.optimization[0].stop, OptimizeStop::cancelled);
+  const OptimizerReport& r = m.optimization[1];
+  EXPECT_EQ(r.name, "perturb");
+  EXPECT_EQ(r.stop, OptimizeStop::cancelled);
+  EXPECT_GE(r.min_dihedral_after, r.min_dihedral_before);
   EXPECT_EQ(quality(m).inverted_tetrahedra, 0u);
 }
 

@@ -130,6 +130,7 @@ std::vector<std::string> enabled_names(const OptimizeOptions& o) {
   std::vector<std::string> n;
   if (o.odt.enabled) n.push_back("odt");
   if (o.lloyd.enabled) n.push_back("lloyd");
+  if (o.perturb.enabled && o.exude.enabled && o.exude.pre_exude) n.push_back("pre-exude");
   if (o.perturb.enabled) n.push_back("perturb");
   if (o.exude.enabled) n.push_back("exude");
   return n;
@@ -894,6 +895,27 @@ TEST(OptimizerTimeLimit, ExuderStopsAtItsTimeLimit) {
       o, [](Mesh& m, const Domain& d, const ExuderOptions& e) { return exude_mesh(m, d, e); });
 }
 
+// The first exudation and the last share the exuder's time limit: spent by
+// the first, the last stops at once.
+TEST(OptimizerTimeLimit, BothExudationsShareTheExudersTimeLimit) {
+  const Case& c = get_case(Shape::sphere);
+  OptimizeOptions o;
+  o.perturb.sliver_bound = 30;  // the first exudation's bound: much work
+  o.perturb.time_limit = 0.01;
+  o.exude.time_limit = 0.01;
+  Mesh m = big_sphere();
+  optimize_mesh(m, *c.domain, o);
+  std::vector<std::string> names;
+  for (const auto& r : m.optimization) names.push_back(r.name);
+  ASSERT_EQ(names, (std::vector<std::string>{"pre-exude", "perturb", "exude"}));
+  const OptimizerReport &first = m.optimization[0], &last = m.optimization[2];
+  EXPECT_EQ(first.stop, OptimizeStop::time_limit);
+  EXPECT_EQ(last.stop, OptimizeStop::time_limit);
+  EXPECT_EQ(last.moves, 0u);
+  EXPECT_LT(first.seconds + last.seconds, o.exude.time_limit + kTimeMargin);
+  expect_valid(c, big_sphere(), m);
+}
+
 TEST(OptimizerTimeLimit, OdtStopsAtItsTimeLimit) {
   expect_time_limit_stops(SmootherOptions{},
                           [](Mesh& m, const Domain& d, const SmootherOptions& s) {
@@ -929,6 +951,67 @@ TEST(OptimizerSliverBound, PerturberReachesItsDefaultBoundOnTorusSphere) {
   EXPECT_EQ(r.stop, OptimizeStop::bound_reached) << to_string(r.stop);
   EXPECT_GE(quality(m).dihedral_min, PerturberOptions{}.sliver_bound);
   expect_valid(c, before(Shape::torus_sphere), m);
+}
+
+// After the first exudation only a few slivers are left, and the
+// perturber's two cheap passes can fail on all of them: it must go on to the
+// passes that try harder instead of stopping (here it stopped at 13.1
+// degrees after two passes).
+TEST(OptimizerSliverBound, PerturberTriesHarderWhenItsCheapPassesKeepNothing) {
+  const auto domain = domain::make_shape_domain(*domain::find_shape("ellipsoid"));
+  MeshCriteria c;
+  c.facet.angle = 30;
+  c.facet.size = 0.07;
+  c.facet.distance = 0.007;
+  c.cell.radius_edge_ratio = 2;
+  c.cell.size = 0.14;
+  const Mesh m = make_mesh(*domain, c, MeshOptions{});
+  ASSERT_EQ(m.optimization.size(), 3u);
+  const OptimizerReport& p = m.optimization[1];
+  ASSERT_EQ(p.name, "perturb");
+  EXPECT_EQ(p.stop, OptimizeStop::bound_reached) << to_string(p.stop);
+  EXPECT_GE(quality(m).dihedral_min, PerturberOptions{}.sliver_bound);
+}
+
+// --- the first exudation ----------------------------------------------------------
+
+// With both the perturber and the exuder the exuder runs first too, and
+// leaves the perturber a fraction of the moves for the same bound; it keeps
+// the mesh valid (the perturber moves weighted vertices) and runs only when
+// both do.
+TEST(FirstExudation, LeavesThePerturberFewerMovesForTheSameBound) {
+  for (Shape s : {Shape::sphere, Shape::torus_sphere}) {
+    SCOPED_TRACE(shape_name(s));
+    const Case& c = get_case(s);
+    const Mesh& with = after(s, Config::defaults);
+    OptimizeOptions o;
+    o.exude.pre_exude = false;
+    const Mesh without = mesh_with(s, o);
+    ASSERT_EQ(with.optimization.size(), 3u);
+    ASSERT_EQ(without.optimization.size(), 2u);
+    const OptimizerReport &first = with.optimization[0], &p = with.optimization[1];
+    EXPECT_EQ(first.name, "pre-exude");
+    EXPECT_GT(first.moves, 0u);
+    EXPECT_GT(first.min_dihedral_after, first.min_dihedral_before);
+    const OptimizerReport& p0 = without.optimization[0];
+    ASSERT_EQ(p0.name, "perturb");
+    std::printf("%s: perturber moves %zu with the first exudation, %zu without\n", shape_name(s),
+                p.moves, p0.moves);
+    EXPECT_EQ(p.stop, OptimizeStop::bound_reached) << to_string(p.stop);
+    EXPECT_EQ(p0.stop, OptimizeStop::bound_reached) << to_string(p0.stop);
+    EXPECT_LT(3 * p.moves, p0.moves);
+    EXPECT_GE(quality(with).dihedral_min, PerturberOptions{}.sliver_bound);
+    expect_valid(c, before(s), without);
+  }
+  // Only with both.
+  for (const bool perturb : {false, true}) {
+    OptimizeOptions o;
+    o.perturb.enabled = perturb;
+    o.exude.enabled = !perturb;
+    const Mesh m = mesh_with(Shape::sphere, o);
+    ASSERT_EQ(m.optimization.size(), 1u);
+    EXPECT_EQ(m.optimization[0].name, perturb ? "perturb" : "exude");
+  }
 }
 
 }  // namespace
