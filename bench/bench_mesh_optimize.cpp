@@ -9,7 +9,7 @@
 //   bench_mesh_optimize [--case sphere|torus_sphere] [--size S] [--out file.mesh]
 //       [--no-optimize] [--separate] [--odt] [--lloyd] [--no-perturb] [--no-exude]
 //       [--perturb-sliver-bound DEG] [--exude-sliver-bound DEG]
-//       [--perturb-time-limit SEC] [--exude-time-limit SEC]
+//       [--perturb-time-limit SEC] [--exude-time-limit SEC] [--no-pre-exude]
 //
 // Modes:
 //   default     make_mesh with the optimization enabled in MeshOptions (the
@@ -21,7 +21,9 @@
 //               report (its minimum only).
 //   --separate  make_mesh with OptimizeOptions::none(), then the standalone
 //               odt_optimize_mesh / lloyd_optimize_mesh / perturb_mesh /
-//               exude_mesh, each timed (wall time of the call, which also
+//               exude_mesh (the first exudation, when both the perturber
+//               and the exuder run, is exude_mesh at the perturber's bound,
+//               as make_mesh does), each timed (wall time of the call, which also
 //               rebuilds the triangulation from the mesh; the optimizer's own
 //               seconds are printed as <name>_report_seconds) and the mesh
 //               measured after each.
@@ -31,6 +33,7 @@
 // say optimize=not_available, with the refinement figures still measured (when
 // make_mesh throws, by a second, refinement-only make_mesh).
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -119,6 +122,7 @@ tessa::OptimizeOptions optimize_options(const tessa_bench::OptimizeBenchOptions&
   t.lloyd.enabled = o.lloyd;
   t.perturb.enabled = o.perturb;
   t.exude.enabled = o.exude;
+  t.exude.pre_exude = o.pre_exude;
   auto set = [](double& field, double value) {
     if (value != tessa_bench::kUnset) field = value;
   };
@@ -180,7 +184,7 @@ struct Run {
     r.refine_seconds = seconds - mesh.times.optimize;
     r.optimize = "ok";
     for (const tessa::OptimizerReport& rep : mesh.optimization) {
-      StageResult* st = stage(rep.name);
+      StageResult* st = stage(rep.name == "pre-exude" ? "pre_exude" : rep.name);
       if (!st) continue;
       st->ran = true;
       st->seconds = rep.seconds;
@@ -204,16 +208,25 @@ struct Run {
     const tessa::OptimizeOptions o = optimize_options(options);
     r.optimize = "ok";
     r.optimize_seconds = 0;
+    double pre_exude_seconds = 0;
     for (const auto& [name, st] : stages()) {
       if (!st->enabled) continue;
       const std::string n = name;
       try {
         const auto t0 = std::chrono::steady_clock::now();
+        // The first exudation as make_mesh runs it: at the perturber's
+        // bound, sharing the exuder's time limit with the last one.
+        tessa::ExuderOptions first = o.exude, last = o.exude;
+        if (o.perturb.sliver_bound > 0) first.sliver_bound = o.perturb.sliver_bound;
+        if (r.pre_exude.ran && o.exude.time_limit > 0)
+          last.time_limit = std::max(o.exude.time_limit - pre_exude_seconds, 1e-9);
         const tessa::OptimizerReport rep =
-            n == "odt"       ? tessa::odt_optimize_mesh(mesh, domain, o.odt)
-            : n == "lloyd"   ? tessa::lloyd_optimize_mesh(mesh, domain, o.lloyd)
-            : n == "perturb" ? tessa::perturb_mesh(mesh, domain, o.perturb)
-                             : tessa::exude_mesh(mesh, domain, o.exude);
+            n == "odt"         ? tessa::odt_optimize_mesh(mesh, domain, o.odt)
+            : n == "lloyd"     ? tessa::lloyd_optimize_mesh(mesh, domain, o.lloyd)
+            : n == "pre_exude" ? tessa::exude_mesh(mesh, domain, first)
+            : n == "perturb"   ? tessa::perturb_mesh(mesh, domain, o.perturb)
+                               : tessa::exude_mesh(mesh, domain, last);
+        if (n == "pre_exude") pre_exude_seconds = rep.seconds;
         st->seconds = tessa_bench::seconds_since(t0);
         st->ran = true;
         st->stop = tessa::to_string(rep.stop);
@@ -236,8 +249,12 @@ struct Run {
       if (name == n) return st;
     return nullptr;
   }
-  std::array<std::pair<const char*, StageResult*>, 4> stages() {
-    return {{{"odt", &r.odt}, {"lloyd", &r.lloyd}, {"perturb", &r.perturb}, {"exude", &r.exude}}};
+  std::array<std::pair<const char*, StageResult*>, 5> stages() {
+    return {{{"odt", &r.odt},
+             {"lloyd", &r.lloyd},
+             {"pre_exude", &r.pre_exude},
+             {"perturb", &r.perturb},
+             {"exude", &r.exude}}};
   }
 };
 
@@ -256,6 +273,7 @@ int main(int argc, char** argv) {
   r.lloyd.enabled = options.optimize && options.lloyd;
   r.perturb.enabled = options.optimize && options.perturb;
   r.exude.enabled = options.optimize && options.exude;
+  r.pre_exude.enabled = r.perturb.enabled && r.exude.enabled && options.pre_exude;
 
   try {
     const std::unique_ptr<tessa::Domain> domain = make_domain(options.mesh_case);

@@ -81,6 +81,7 @@ struct OptimizeBenchOptions {
   bool separate = false;  // Tessa: standalone optimizers, not make_mesh's
   bool odt = false, lloyd = false;
   bool perturb = true, exude = true;
+  bool pre_exude = true;  // Tessa: ExuderOptions::pre_exude
   double perturb_sliver_bound = kUnset, exude_sliver_bound = kUnset;  // degrees
   double perturb_time_limit = kUnset, exude_time_limit = kUnset;      // seconds
 };
@@ -94,7 +95,7 @@ enum class Program { tessa, cgal };
                "       [--no-optimize] [--odt] [--lloyd] [--no-perturb] [--no-exude]\n"
                "       [--perturb-sliver-bound DEG] [--exude-sliver-bound DEG]\n"
                "       [--perturb-time-limit SEC] [--exude-time-limit SEC]%s\n",
-               prog, program == Program::tessa ? " [--separate]" : "");
+               prog, program == Program::tessa ? " [--separate] [--no-pre-exude]" : "");
   std::exit(error ? 2 : 0);
 }
 
@@ -133,6 +134,8 @@ inline OptimizeBenchOptions parse_optimize_options(int argc, char** argv, Progra
       o.optimize = false;
     } else if (a == "--separate" && program == Program::tessa) {
       o.separate = true;
+    } else if (a == "--no-pre-exude" && program == Program::tessa) {
+      o.pre_exude = false;
     } else if (a == "--odt") {
       o.odt = true;
     } else if (a == "--lloyd") {
@@ -197,7 +200,9 @@ struct OptimizeResult {
   double refine_cells = kNa;      // the same after refinement (NaN: not counted)
   double refine_seconds = 0;      // wall time of the refinement call
   Quality refine_quality;         // after refinement
-  StageResult odt, lloyd, perturb, exude;
+  // pre_exude: Tessa's exudation before the perturbation (ExuderOptions::
+  // pre_exude); CGAL has none ("off").
+  StageResult odt, lloyd, pre_exude, perturb, exude;
   // "ok" (every enabled optimizer ran), "off" (none enabled) or
   // "not_available" (one threw, or the library ran none of them).
   std::string optimize = "off";
@@ -242,8 +247,11 @@ inline void print_optimize_result(const OptimizeResult& r, const std::string& ex
     line.push_back(' ');
     line.append(fields);
   };
-  const std::pair<std::string, const StageResult*> stages[] = {
-      {"odt", &r.odt}, {"lloyd", &r.lloyd}, {"perturb", &r.perturb}, {"exude", &r.exude}};
+  const std::pair<std::string, const StageResult*> stages[] = {{"odt", &r.odt},
+                                                               {"lloyd", &r.lloyd},
+                                                               {"pre_exude", &r.pre_exude},
+                                                               {"perturb", &r.perturb},
+                                                               {"exude", &r.exude}};
   for (const auto& [name, st] : stages) add(number_field(name + "_seconds", st->seconds));
   add(number_field("optimize_seconds", r.optimize_seconds));
   add(quality_fields("", Quality(r.quality)));

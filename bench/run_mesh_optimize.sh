@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Side-by-side mesh optimization benchmark: Tessa (bench_mesh_optimize) and,
 # when it was built, CGAL Mesh_3 (bench_cgal_mesh_optimize) mesh each case by
-# refinement, then run the default optimization, perturbation then exudation,
-# on one thread, each library in its own process. Builds nothing.
+# refinement, then run the default optimization, perturbation then exudation
+# (Tessa's exudes first too), on one thread, each library in its own process.
+# Builds nothing.
 #
 #   bench/run_mesh_optimize.sh [BUILD_DIR]     (default: <repo>/build/bench)
 #
@@ -46,8 +47,10 @@
 # show medians; the time ratio is the median of the ratios of runs made back
 # to back (each pair saw about the same machine), as in run_mesh_implicit.sh.
 #
-# Table 1: vertices, tetrahedra in the complex, seconds of refinement,
-# perturbation, exudation and of the whole optimization, then the dihedral
+# Table 1: vertices, tetrahedra in the complex, seconds of refinement, of
+# Tessa's first exudation (before the perturbation; ExuderOptions::pre_exude,
+# BENCH_TESSA_ARGS=--no-pre-exude turns it off), perturbation, exudation and
+# of the whole optimization, then the dihedral
 # angles (degrees, all six of every tetrahedron in the complex) of the final
 # mesh: min, max, and the share of tetrahedra with one under 10 degrees, and
 # how the optimizers ran ("ok (make_mesh)", "ok (separate)"). The
@@ -135,16 +138,16 @@ printf '%s\n' "${results[@]}" | awk -f "$script_dir/bench_stats.awk" -f <(printf
     c = field($0, "case"); l = field($0, "lib")
     if (!(c in seen)) { seen[c] = 1; order[++nc] = c }
     r = ++runs[c, l]; have[c, l] = 1
-    nf = split("vertices cells refine_seconds perturb_seconds exude_seconds optimize_seconds min_dihedral max_dihedral share_below_10", keys, " ")
+    nf = split("vertices cells refine_seconds pre_exude_seconds perturb_seconds exude_seconds optimize_seconds min_dihedral max_dihedral share_below_10", keys, " ")
     for (i = 1; i <= nf; ++i) collect(c, l, keys[i], field($0, keys[i]))
-    for (j = 1; j <= 5; ++j) {
+    for (j = 1; j <= 6; ++j) {
       st = stage[j]
       for (i = 1; i <= 3; ++i) collect(c, l, st "_" q[i], field($0, st "_" q[i]))
     }
     if (r == 1) {
       status[c, l] = field($0, "optimize"); mode[c, l] = field($0, "mode")
       hist[c, l] = field($0, "histogram"); size[c] = field($0, "size")
-      for (j = 2; j <= 5; ++j) stop[c, l, stage[j]] = field($0, stage[j] "_stop")
+      for (j = 2; j <= 6; ++j) stop[c, l, stage[j]] = field($0, stage[j] "_stop")
     }
     opt[c, l, r] = field($0, "optimize_seconds")
     if (l == "cgal" && runs[c, "tessa"] >= r && num(opt[c, "tessa", r]) && num(opt[c, l, r]) && opt[c, l, r] + 0 > 0)
@@ -152,20 +155,20 @@ printf '%s\n' "${results[@]}" | awk -f "$script_dir/bench_stats.awk" -f <(printf
   }
   function collect(c, l, f, x,    k) { if (!num(x)) return; k = c SUBSEP l SUBSEP f; val[k, ++cnt[k]] = x + 0 }
   BEGIN {
-    split("refine odt lloyd perturb exude", stage, " ")
+    split("refine odt lloyd pre_exude perturb exude", stage, " ")
     split("min_dihedral max_dihedral share_below_10", q, " ")
   }
   END {
-    printf "%-12s %-6s %9s %9s %9s %9s %9s %9s %8s %8s %9s %4s  %s\n", "case", "lib", "vertices", "cells",
-           "refine s", "perturb s", "exude s", "optim s", "min dih", "max dih", "share<10", "runs", "optimize"
+    printf "%-12s %-6s %9s %9s %9s %9s %9s %9s %9s %8s %8s %9s %4s  %s\n", "case", "lib", "vertices", "cells",
+           "refine s", "pre-ex s", "perturb s", "exude s", "optim s", "min dih", "max dih", "share<10", "runs", "optimize"
     for (i = 1; i <= nc; ++i) {
       c = order[i]
       for (j = 1; j <= 2; ++j) {
         l = (j == 1 ? "tessa" : "cgal")
         if (!have[c, l]) continue
-        printf "%-12s %-6s %9s %9s %9s %9s %9s %9s %8s %8s %9s %4d  %s\n", c, l, fmt("%d", med(c, l, "vertices")),
+        printf "%-12s %-6s %9s %9s %9s %9s %9s %9s %9s %8s %8s %9s %4d  %s\n", c, l, fmt("%d", med(c, l, "vertices")),
                fmt("%d", med(c, l, "cells")), fmt("%.3f", med(c, l, "refine_seconds")),
-               fmt("%.3f", med(c, l, "perturb_seconds")), fmt("%.3f", med(c, l, "exude_seconds")),
+               fmt("%.3f", med(c, l, "pre_exude_seconds")), fmt("%.3f", med(c, l, "perturb_seconds")), fmt("%.3f", med(c, l, "exude_seconds")),
                fmt("%.3f", med(c, l, "optimize_seconds")), fmt("%.2f", med(c, l, "min_dihedral")),
                fmt("%.2f", med(c, l, "max_dihedral")), fmt("%.5f", med(c, l, "share_below_10")), runs[c, l],
                (status[c, l] == "not_available" ? "optimize: not available" : status[c, l]) " (" mode[c, l] ")"
@@ -178,22 +181,22 @@ printf '%s\n' "${results[@]}" | awk -f "$script_dir/bench_stats.awk" -f <(printf
       }
       ratio = npair[c] ? median(pair, c, npair[c]) : ""
       target = cmin < 15 ? 15 : cmin
-      printf "%-12s %-6s %49s %9s  goals: min dihedral %.2f vs >= %.2f (CGAL %.2f%s): %s; optimize time <= 1/3: %s\n",
+      printf "%-12s %-6s %59s %9s  goals: min dihedral %.2f vs >= %.2f (CGAL %.2f%s): %s; optimize time <= 1/3: %s\n",
              c, "ratio", "", fmt("%.3fx", ratio), tmin, target, cmin, (cmin < 15 ? " < 15" : ""),
              (tmin >= target ? "met" : "MISSED"), (ratio != "" && ratio <= 1 / 3 ? "met" : "MISSED")
     }
     print "ratio rows: optimize seconds tessa/cgal = median over back-to-back pairs; goals: tessa min dihedral >= cgal, and >= 15 where cgal < 15; tessa optimize time <= 1/3 of cgal"
 
-    printf "\n%-12s %-6s %-8s %8s %8s %9s  %s\n", "case", "lib", "after", "min dih", "max dih", "share<10", "stop (first run)"
+    printf "\n%-12s %-6s %-9s %8s %8s %9s  %s\n", "case", "lib", "after", "min dih", "max dih", "share<10", "stop (first run)"
     for (i = 1; i <= nc; ++i) {
       c = order[i]
       for (j = 1; j <= 2; ++j) {
         l = (j == 1 ? "tessa" : "cgal")
         if (!have[c, l]) continue
-        for (k = 1; k <= 5; ++k) {
+        for (k = 1; k <= 6; ++k) {
           st = stage[k]
           if (k > 1 && stop[c, l, st] == "off") continue
-          printf "%-12s %-6s %-8s %8s %8s %9s  %s\n", c, l, st, fmt("%.2f", med(c, l, st "_min_dihedral")),
+          printf "%-12s %-6s %-9s %8s %8s %9s  %s\n", c, l, st, fmt("%.2f", med(c, l, st "_min_dihedral")),
                  fmt("%.2f", med(c, l, st "_max_dihedral")), fmt("%.5f", med(c, l, st "_share_below_10")),
                  (k > 1 ? stop[c, l, st] : "")
         }
