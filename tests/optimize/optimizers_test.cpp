@@ -959,13 +959,7 @@ TEST(OptimizerSliverBound, PerturberReachesItsDefaultBoundOnTorusSphere) {
 // degrees after two passes).
 TEST(OptimizerSliverBound, PerturberTriesHarderWhenItsCheapPassesKeepNothing) {
   const auto domain = domain::make_shape_domain(*domain::find_shape("ellipsoid"));
-  MeshCriteria c;
-  c.facet.angle = 30;
-  c.facet.size = 0.07;
-  c.facet.distance = 0.007;
-  c.cell.radius_edge_ratio = 2;
-  c.cell.size = 0.14;
-  const Mesh m = make_mesh(*domain, c, MeshOptions{});
+  const Mesh m = make_mesh(*domain, criteria(0.07, 0.007, 0.14), MeshOptions{});
   ASSERT_EQ(m.optimization.size(), 3u);
   const OptimizerReport& p = m.optimization[1];
   ASSERT_EQ(p.name, "perturb");
