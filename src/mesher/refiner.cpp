@@ -133,8 +133,10 @@ void Refiner::update_all() {
     update_tet(t);
   }
   facet_info_.clear();
+  // Each facet once, from its lower-id side, as after an insertion.
   for (TetId t : all)
-    for (int f = 0; f < 4; ++f) update_facet(t, f);
+    for (int f = 0; f < 4; ++f)
+      if (t < tri_.neighbor(t, f)) update_facet(t, f);
 }
 
 void Refiner::update_after_insertion(VertexId v) {
