@@ -1,5 +1,5 @@
 # The library: one static target, layered folders (geometry <- triangulation <-
-# domain <- mesher <- optimize <- io); nothing points upward.
+# domain <- mesher <- optimize <- pipeline <- io); nothing points upward.
 find_library(MUPARSER_LIBRARY muparser REQUIRED)
 find_path(MUPARSER_INCLUDE_DIR muParser.h PATH_SUFFIXES muParser REQUIRED)
 
@@ -9,6 +9,7 @@ file(GLOB_RECURSE TESSA_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/domain/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mesher/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/optimize/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
 add_library(tessa STATIC ${TESSA_LIB_SOURCES})
 add_library(tessa::tessa ALIAS tessa)

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "tessa/vec3.hpp"
 
@@ -27,6 +28,9 @@ class Sizing {
   bool is_set() const { return kind_ != Kind::unset; }
   bool is_constant() const { return kind_ == Kind::constant; }
   double constant() const { return value_; }
+  // The values known before meshing: the constant, or a table's values and
+  // its fallback (none for a function, which is checked where it is called).
+  std::vector<double> known_values() const;
   double operator()(const Vec3& p, int dim, int index) const;
 
  private:

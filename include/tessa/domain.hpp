@@ -1,7 +1,9 @@
 // Domains: the oracle the mesher asks about the shape it meshes (public API;
 // implemented in src/domain). A domain is a set of subdomains (labelled by
 // positive integers; 0 is "outside") bounded by surface patches (labelled by
-// positive integers, each between two subdomain labels).
+// positive integers), possibly with sharp features: curves and corners that
+// the mesher protects (the features issue). docs/architecture.md sketches how
+// polyhedral, image and hybrid domains answer the same questions.
 #pragma once
 
 #include <functional>
@@ -19,14 +21,34 @@ struct Bbox {
   Vec3 min, max;
 };
 
-// A point on the boundary between two subdomains.
+// A point on a surface patch.
 struct SurfacePoint {
   Vec3 point;
   int patch = 0;  // surface patch index (>= 1)
 };
 
+// Sharp features of a domain: corners, and curves (polylines) with the
+// patches each one bounds. Indices are the domain's own (documented per
+// domain) so that output labels trace back to the input.
+struct FeatureCorner {
+  int index = 0;  // >= 1
+  Vec3 point;
+};
+struct FeatureCurve {
+  int index = 0;             // >= 1
+  std::vector<Vec3> points;  // the polyline, in order along the curve (>= 2 points)
+  bool closed = false;       // a loop: the last point joins the first
+  std::vector<int> patches;  // the surface patches the curve bounds
+};
+struct Features {
+  std::vector<FeatureCorner> corners;
+  std::vector<FeatureCurve> curves;
+  bool empty() const { return corners.empty() && curves.empty(); }
+};
+
 // The oracle interface (DESIGN.md, "The domain oracle"). Implementations must
-// be thread-safe for concurrent const calls.
+// be thread-safe for concurrent const calls and deterministic: the same query
+// always gets the same answer.
 class Domain {
  public:
   virtual ~Domain() = default;
@@ -37,38 +59,59 @@ class Domain {
   // 0 outside the domain, else the subdomain index (>= 1) of p.
   virtual int subdomain(const Vec3& p) const = 0;
 
-  // Where segment [a, b] crosses the boundary, when its endpoints lie in
-  // different subdomains (one of them possibly 0): a point within the
-  // domain's error bound of a crossing, and its patch. std::nullopt when both
-  // endpoints are in the same subdomain (an even number of crossings is not
-  // seen, as in every oracle of this kind).
+  // The first crossing of a surface patch along the segment from a to b, as
+  // far as the domain can see it: a point within error_bound() of a
+  // crossing, and its patch; std::nullopt when it sees none. This answer
+  // alone decides whether a facet belongs to the mesh complex (its dual
+  // segment is asked). Domains that find crossings between differing labels
+  // (implicit, labeled, image) see none on a segment whose ends have one
+  // label, and say so with crossings_follow_labels(); others (triangle
+  // surfaces, through a tree of their triangles) also see open surfaces and
+  // double crossings.
   virtual std::optional<SurfacePoint> intersect(const Vec3& a, const Vec3& b) const = 0;
 
   // Same for the ray from `origin` along `direction`, clipped to the bbox
-  // (the segment query on the clipped part). A zero direction crosses
-  // nothing; a non-finite origin or direction throws DomainError.
+  // (the segment query on the clipped part, by default). A zero direction
+  // crosses nothing; a non-finite origin or direction throws DomainError.
   virtual std::optional<SurfacePoint> intersect_ray(const Vec3& origin,
                                                     const Vec3& direction) const;
+
+  // True when intersect and intersect_ray see no crossing on a segment whose
+  // endpoints have the same subdomain(): the mesher may then skip the query
+  // for a facet whose two sides carry one label. The default, false, is right
+  // for every domain (each facet's dual is asked); a domain whose crossings
+  // are found between labels returns true.
+  virtual bool crossings_follow_labels() const { return false; }
+
+  // A point of surface patch `patch` near p, for the optimizers (which keep
+  // surface vertices on their patch): the closest one within `reach` of p
+  // where the domain can tell it. `normal` is the surface's unit normal near
+  // p, or zero when unknown. The default searches the segment
+  // p - reach * normal .. p + reach * normal with intersect (no normal: no
+  // answer), which suits domains known only through crossings; domains with
+  // a closest-point query (triangle surfaces) override it. nullopt when no
+  // point of that patch is found.
+  virtual std::optional<Vec3> project(const Vec3& p, int patch, const Vec3& normal,
+                                      double reach) const;
 
   // At least about n points on the boundary, with at least one (and a few
   // when it has room for them) on every connected component of it that is
   // larger than the sampling resolution. Deterministic. An empty result means
   // the domain has no boundary at that resolution (it is empty, or smaller
-  // than the sampling): the mesher reports it as DomainError("the domain is
-  // empty: ...").
+  // than the sampling): the mesher reports it as DomainError.
   virtual std::vector<SurfacePoint> initial_points(int n) const = 0;
 
-  // Patch index of the surface between subdomains a and b (a != b), or 0 if
-  // they cannot meet (a == b, or a label the domain never produces). Patch
-  // indices are stable and documented per domain.
-  virtual int patch_between(int a, int b) const = 0;
-
   // The pair of subdomains a patch separates (first < second; 0 = outside);
-  // {0, 0} for an index that is no patch of this domain.
+  // {0, 0} for an index that is no patch of this domain. Patch indices are
+  // stable and documented per domain.
   virtual std::pair<int, int> patch_sides(int patch) const = 0;
 
   // Distance under which intersection points are accurate.
   virtual double error_bound() const = 0;
+
+  // Corners and curves the mesher must keep (protect with weighted points).
+  // The default: none, as for smooth implicit domains.
+  virtual const Features& features() const;
 };
 
 // f(p) < 0 inside; for multi-function domains, a sign vector such as "+-".
@@ -88,10 +131,8 @@ struct BoundingSphere {
 // subdomain labels lo < hi has index hi*(hi-1)/2 + lo + 1, i.e. the pairs in
 // the order {0,1}, {0,2}, {1,2}, {0,3}, {1,3}, {2,3}, ... numbered 1, 2, 3, ...
 // The index depends only on the two labels (never on sampling), and the
-// implicit domain's single surface {0,1} is patch 1. patch_between gives
-// every pair of labels the domain can produce its index, whether or not those
-// subdomains touch. Labels are limited to 0..65535 so that every index fits
-// an int.
+// implicit domain's single surface {0,1} is patch 1; patch_sides inverts it.
+// Labels are limited to 0..65535 so that every index fits an int.
 
 // The domain {p in sphere : f(p) < 0}: subdomain 1, patch 1 (between 0 and 1).
 // relative_error: bisection stops when the bracket is shorter than

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace tessa {
 
@@ -21,10 +22,24 @@ class InputError : public Error {
   using Error::Error;
 };
 
-// Nonsensical meshing criteria (non-positive sizes, NaN bounds, ...).
+// Nonsensical meshing criteria or options (a non-positive size, a NaN bound,
+// a parameter out of its range, a criterion the domain gives no meaning).
+// field() names the parameter as the library spells it: a field of
+// MeshCriteria ("facet_size", "cell_radius_edge_ratio", "edge_size", ...) or
+// of MeshOptions ("time_limit", "odt.convergence", "perturb.sliver_bound",
+// ...); problem() says what is wrong with it; what() is the two joined by a
+// space. Front ends print the field in their own spelling (the CLI names its
+// flag). A sizing function's bad value has no field.
 class CriteriaError : public Error {
  public:
-  using Error::Error;
+  CriteriaError(std::string field, const std::string& problem)
+      : Error(field + " " + problem), field_(std::move(field)), problem_(problem) {}
+  explicit CriteriaError(const std::string& message) : Error(message), problem_(message) {}
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string field_, problem_;
 };
 
 // The domain oracle failed (NaN from a function, empty domain, ...).

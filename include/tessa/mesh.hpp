@@ -39,8 +39,30 @@ struct OptimizerReport {
   double min_dihedral_before = 0, min_dihedral_after = 0;  // degrees, over the mesh
 };
 
+// Seconds per stage of the pipeline (make_mesh, refine_mesh), and in all.
 struct StageTimes {
-  double protect = 0, initialize = 0, refine = 0, optimize = 0, total = 0;  // seconds
+  double initialize = 0, protect = 0, refine = 0, optimize = 0, extract = 0, total = 0;
+};
+
+// What initialization and refinement did, and everything they could not do:
+// no point is dropped without being counted here.
+struct RefinementStats {
+  size_t initial_points = 0;         // boundary (or input) points offered at initialization
+  size_t initial_points_merged = 0;  // ... of them not inserted: duplicates, or hidden by weights
+  size_t facet_centres = 0;          // surface centres of bad facets inserted
+  size_t cell_centres = 0;           // circumcentres of bad cells inserted
+  // Cell centres refused because they encroach facets of the complex (the
+  // facets are refined first), and those inserted all the same after three
+  // refusals at one version of the cell (the facets could not be refined).
+  size_t encroachment_refusals = 0, forced_cell_centres = 0;
+  // Refinement points at an existing vertex (not inserted: the element stays
+  // as it is, unrefined), per kind.
+  size_t duplicate_facet_centres = 0, duplicate_cell_centres = 0;
+  size_t hidden_points = 0;    // refinement points hidden by weighted vertices (not inserted)
+  size_t hidden_vertices = 0;  // vertices that an inserted point hid (they left the mesh)
+  size_t weights_reset = 0;    // refine_mesh: input weights (exudation) set back to 0 first
+  // Queries that reached the domain oracle (initial sampling excluded).
+  uint64_t subdomain_queries = 0, intersect_queries = 0;
 };
 
 struct Mesh {
@@ -64,9 +86,16 @@ struct Mesh {
   std::vector<int32_t> triangle_patch;
   std::vector<std::array<int32_t, 2>> triangle_sides;
 
+  // Edges of the mesh on protected feature curves, with the curve's index
+  // (corners are the vertices of dimension 0). Empty for domains without
+  // features.
+  std::vector<std::array<uint32_t, 2>> edges;
+  std::vector<int32_t> edge_curve;
+
   // How the run that made it ended.
   StopReason stop_reason = StopReason::done;
   StageTimes times;
+  RefinementStats refinement;
   // The optimizers that ran, in order.
   std::vector<OptimizerReport> optimization;
 };

@@ -1,5 +1,5 @@
 // Tessa's public API in one header: domains, criteria, options, meshing and
-// output.
+// output (implemented in src/pipeline and below).
 #pragma once
 
 #include "tessa/criteria.hpp"
@@ -12,24 +12,31 @@
 
 namespace tessa {
 
-// Meshes the domain: initial points on every boundary component, then
-// Delaunay refinement of facets and cells until the criteria hold (or a bound
-// of the options stops it), then optimization as the options ask. Throws
-// CriteriaError for nonsensical criteria, DomainError when the domain fails
-// (NaN, empty).
+// Meshes the domain, in named stages (each timed in mesh.times): check the
+// criteria and options, initialize (points on every boundary component),
+// protect (sharp features: none yet), refine (Delaunay refinement of facets
+// and cells until the criteria hold or a bound of the options stops it),
+// optimize (as the options ask), extract. Throws CriteriaError for
+// nonsensical criteria or options (naming the field), DomainError when the
+// domain fails (NaN, empty).
 Mesh make_mesh(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& options = {});
 
 // Continues the refinement of a mesh made by make_mesh for the same domain,
-// under new (usually stricter) criteria; no protection stage.
+// under new (usually stricter) criteria, then optimizes it as the options
+// ask; no protection stage. The mesh's vertex weights (from an earlier
+// exudation) are set back to 0 first, so that the criteria are measured on
+// the Delaunay triangulation of its vertices (mesh.refinement.weights_reset
+// counts them); the optimization stage exudes again.
 void refine_mesh(Mesh& mesh, const Domain& domain, const MeshCriteria& criteria,
                  const MeshOptions& options = {});
 
 // The optimizers on their own, on a mesh made by make_mesh for the same
 // domain (or read back from a .mesh file Tessa wrote): the triangulation of
-// the mesh's vertices is rebuilt, its cells labelled again by the domain, the
-// optimizer runs, and the mesh is replaced by the result. Each returns what
-// it did (also appended to mesh.optimization). Throws InputError for a mesh
-// without vertices, CriteriaError for out-of-range parameters.
+// the mesh's vertices (with their weights) is rebuilt, its cells labelled
+// again by the domain, the optimizer runs, and the mesh is replaced by the
+// result. Each returns what it did (also appended to mesh.optimization).
+// Throws InputError for a mesh without vertices, CriteriaError for
+// out-of-range parameters.
 OptimizerReport odt_optimize_mesh(Mesh& mesh, const Domain& domain,
                                   const SmootherOptions& options = {}, uint64_t seed = 1);
 OptimizerReport lloyd_optimize_mesh(Mesh& mesh, const Domain& domain,
@@ -43,9 +50,24 @@ OptimizerReport exude_mesh(Mesh& mesh, const Domain& domain, const ExuderOptions
 void optimize_mesh(Mesh& mesh, const Domain& domain, const OptimizeOptions& options,
                    uint64_t seed = 1);
 
-// Checks criteria before a run: throws CriteriaError for a non-positive or
-// NaN size, distance or bound; returns warnings (facet angle over 30 degrees,
-// radius-edge ratio under 2: termination is no longer guaranteed).
+// The checks make_mesh and refine_mesh run before any work, for callers that
+// want them earlier (a front end reporting warnings before a long run).
+// check_criteria: the criteria alone; check_run: the criteria, what they ask
+// of the domain (an edge criterion needs sharp features) and the options.
+// Both throw CriteriaError naming the field ("facet_size",
+// "odt.convergence", ...) for a non-positive or NaN size, a bound or a
+// parameter out of its range, and return warnings (facet angle over 30
+// degrees, radius-edge ratio under 2: termination is no longer guaranteed;
+// no criterion at all).
 std::vector<std::string> check_criteria(const MeshCriteria& criteria);
+std::vector<std::string> check_run(const Domain& domain, const MeshCriteria& criteria,
+                                   const MeshOptions& options);
+
+// Criteria of the manual's examples scaled to the domain, for a caller that
+// gives no size: facet angle 30 degrees, facet size and cell size R / 20,
+// facet distance R / 200, radius-edge ratio 2, where R is half the largest
+// side of the domain's bounding box (the bounding sphere's radius for
+// function domains).
+MeshCriteria default_criteria(const Domain& domain);
 
 }  // namespace tessa

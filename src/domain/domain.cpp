@@ -1,5 +1,6 @@
-// Code shared by every domain model (domain layer): the ray query, answered by
-// clipping the ray to the domain's box and asking the segment query.
+// Code shared by every domain model (domain layer): the default answers of the
+// oracle interface. The ray query clips the ray to the domain's box and asks
+// the segment query; projection searches along the normal; no features.
 #include <algorithm>
 #include <limits>
 #include <string>
@@ -34,6 +35,19 @@ std::optional<SurfacePoint> Domain::intersect_ray(const Vec3& origin, const Vec3
   }
   if (t_enter > t_exit) return std::nullopt;
   return intersect(origin + t_enter * direction, origin + t_exit * direction);
+}
+
+std::optional<Vec3> Domain::project(const Vec3& p, int patch, const Vec3& normal,
+                                    double reach) const {
+  if (normal == Vec3{} || !(reach > 0)) return std::nullopt;
+  const auto s = intersect(p - reach * normal, p + reach * normal);
+  if (!s || s->patch != patch) return std::nullopt;
+  return s->point;
+}
+
+const Features& Domain::features() const {
+  static const Features none;
+  return none;
 }
 
 }  // namespace tessa

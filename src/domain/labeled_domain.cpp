@@ -480,11 +480,6 @@ std::optional<SurfacePoint> LabeledDomain::intersect(const Vec3& a, const Vec3& 
   return SurfacePoint{0.5 * (p + q), patch_index(label_a, ends[1]->label)};
 }
 
-int LabeledDomain::patch_between(int a, int b) const {
-  if (a > max_label_ || b > max_label_) return 0;
-  return patch_index(a, b);
-}
-
 std::pair<int, int> LabeledDomain::patch_sides(int patch) const {
   const std::pair<int, int> sides = patch_labels(patch);
   if (sides.second > max_label_) return {0, 0};

@@ -73,8 +73,9 @@ class LabeledDomain final : public Domain {
   // sample_boundary(n, 64), or sample_boundary(n, 128) when that finds no
   // point or fewer than 7n/8 of them. Empty when the domain is empty or
   // smaller than about a cell of the 128 grid (1/64 of the sphere's radius).
+  // Crossings are found between differing labels only.
+  bool crossings_follow_labels() const override { return true; }
   std::vector<SurfacePoint> initial_points(int n) const override;
-  int patch_between(int a, int b) const override;
   std::pair<int, int> patch_sides(int patch) const override;
   double error_bound() const override { return error_bound_; }
 

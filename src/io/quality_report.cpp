@@ -9,6 +9,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "geometry/predicates.hpp"
@@ -142,6 +143,20 @@ class JsonWriter {
     text_ += '}';
     return *this;
   }
+  // An object of named counts, on one line.
+  JsonWriter& count_object(const char* key,
+                           std::initializer_list<std::pair<const char*, uint64_t>> values) {
+    open(key);
+    text_ += '{';
+    bool first = true;
+    for (const auto& [name, n] : values) {
+      if (!first) text_ += ", ";
+      first = false;
+      ((text_ += '"') += name) += "\": " + std::to_string(n);
+    }
+    text_ += '}';
+    return *this;
+  }
   // An array of one object per optimizer report, each on one line.
   JsonWriter& reports(const char* key, const std::vector<OptimizerReport>& values) {
     open(key);
@@ -210,6 +225,7 @@ class JsonWriter {
 
 std::string stats_json(const Mesh& mesh) {
   const QualityReport q = quality(mesh);
+  const RefinementStats& r = mesh.refinement;
   size_t boundary = 0;
   for (size_t i = 0; i < mesh.triangles.size(); ++i) boundary += io::is_boundary_triangle(mesh, i);
   double volume = 0;
@@ -236,12 +252,27 @@ std::string stats_json(const Mesh& mesh) {
       .count("inverted_tetrahedra", q.inverted_tetrahedra)
       .count("flat_tetrahedra", q.flat_tetrahedra)
       .number("volume", volume)
+      .count("curve_edges", mesh.edges.size())
       .string("stop_reason", to_string(mesh.stop_reason))
-      .number("protect_seconds", mesh.times.protect)
       .number("initialize_seconds", mesh.times.initialize)
+      .number("protect_seconds", mesh.times.protect)
       .number("refine_seconds", mesh.times.refine)
       .number("optimize_seconds", mesh.times.optimize)
+      .number("extract_seconds", mesh.times.extract)
       .number("total_seconds", mesh.times.total)
+      .count_object("refinement", {{"initial_points", r.initial_points},
+                                   {"initial_points_merged", r.initial_points_merged},
+                                   {"facet_centres", r.facet_centres},
+                                   {"cell_centres", r.cell_centres},
+                                   {"encroachment_refusals", r.encroachment_refusals},
+                                   {"forced_cell_centres", r.forced_cell_centres},
+                                   {"duplicate_facet_centres", r.duplicate_facet_centres},
+                                   {"duplicate_cell_centres", r.duplicate_cell_centres},
+                                   {"hidden_points", r.hidden_points},
+                                   {"hidden_vertices", r.hidden_vertices},
+                                   {"weights_reset", r.weights_reset},
+                                   {"subdomain_queries", r.subdomain_queries},
+                                   {"intersect_queries", r.intersect_queries}})
       .reports("optimizers", mesh.optimization)
       .label_counts("subdomains", subdomains)
       .label_counts("patches", patches)

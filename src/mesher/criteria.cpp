@@ -1,11 +1,10 @@
-// Sizing fields and the check of meshing criteria before a run (mesher layer).
+// Sizing fields: constants, functions and per-index tables (mesher layer). The
+// criteria are checked by the pipeline (src/pipeline/checks.cpp).
 #include <cmath>
 #include <string>
-#include <vector>
 
 #include "tessa/criteria.hpp"
 #include "tessa/error.hpp"
-#include "tessa/tessa.hpp"
 
 namespace tessa {
 
@@ -18,6 +17,14 @@ Sizing Sizing::per_index(std::map<int, double> table, double fallback) {
   s.value_ = fallback;
   s.table_ = std::make_shared<const std::map<int, double>>(std::move(table));
   return s;
+}
+
+std::vector<double> Sizing::known_values() const {
+  std::vector<double> v;
+  if (kind_ == Kind::constant || kind_ == Kind::table) v.push_back(value_);
+  if (kind_ == Kind::table)
+    for (const auto& [index, value] : *table_) v.push_back(value);
+  return v;
 }
 
 double Sizing::operator()(const Vec3& p, int dim, int index) const {
@@ -40,50 +47,6 @@ double Sizing::operator()(const Vec3& p, int dim, int index) const {
     }
   }
   return INFINITY;
-}
-
-namespace {
-
-void check_positive(const Sizing& s, const char* name) {
-  if (s.is_constant() && !(s.constant() > 0))
-    throw CriteriaError(std::string(name) + " must be positive (got " +
-                        std::to_string(s.constant()) + ")");
-}
-
-void check_non_negative(double v, const char* name) {
-  if (!(v >= 0) || std::isinf(v))
-    throw CriteriaError(std::string(name) + " must be a finite non-negative number (got " +
-                        std::to_string(v) + ")");
-}
-
-}  // namespace
-
-std::vector<std::string> check_criteria(const MeshCriteria& c) {
-  std::vector<std::string> warnings;
-  check_positive(c.facet.size, "facet_size");
-  check_positive(c.facet.distance, "facet_distance");
-  check_positive(c.cell.size, "cell_size");
-  check_positive(c.edge.size, "edge_size");
-  check_non_negative(c.facet.angle, "facet_angle");
-  check_non_negative(c.cell.radius_edge_ratio, "cell_radius_edge_ratio");
-  check_non_negative(c.facet.min_size, "facet_min_size");
-  check_non_negative(c.cell.min_size, "cell_min_size");
-  check_non_negative(c.edge.min_size, "edge_min_size");
-  if (c.facet.angle >= 60)
-    throw CriteriaError("facet_angle must be below 60 degrees (got " +
-                        std::to_string(c.facet.angle) + "): no triangle can satisfy it");
-  if (c.facet.angle > 30)
-    warnings.push_back("facet_angle " + std::to_string(c.facet.angle) +
-                       " is over 30 degrees: refinement may not terminate (bound it with "
-                       "max_vertices or time_limit)");
-  if (c.cell.radius_edge_ratio > 0 && c.cell.radius_edge_ratio < 2)
-    warnings.push_back("cell_radius_edge_ratio " + std::to_string(c.cell.radius_edge_ratio) +
-                       " is under 2: refinement may not terminate (bound it with max_vertices "
-                       "or time_limit)");
-  if (!c.facet.size.is_set() && !c.facet.distance.is_set() && c.facet.angle == 0 &&
-      !c.cell.size.is_set() && c.cell.radius_edge_ratio == 0)
-    warnings.push_back("no criterion is set: the mesh will be as coarse as the initial points");
-  return warnings;
 }
 
 }  // namespace tessa

@@ -212,7 +212,6 @@ bool Exuder::improve(TetId t) {
 }  // namespace
 
 OptimizerReport exude(Mover& m, const ExuderOptions& o, const ProgressCallback& progress) {
-  check_options(o);
   RunClock clock(o.time_limit);
   OptimizerReport rep;
   rep.name = "exude";

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "geometry/constructions.hpp"
@@ -48,9 +49,13 @@ double fast_min_dihedral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
   return fast_acos_degrees(std::clamp(best, -1.0, 1.0));
 }
 
-Mover::Mover(mesher::Refiner& refiner)
-    : r_(refiner), tri_(refiner.mutable_triangulation()), domain_(refiner.domain()) {
-  r_.set_queueing(false);
+Mover::Mover(mesher::MeshComplex& complex)
+    : c_(complex), tri_(complex.mutable_triangulation()), domain_(complex.domain()) {
+  c_.set_oracle_cache(std::make_unique<mesher::OracleCache>());
+}
+
+Mover::~Mover() {
+  c_.set_oracle_cache(nullptr);
 }
 
 double Mover::compute_angle(TetId t, uint32_t version) const {
@@ -158,7 +163,7 @@ double Mover::star_min_at(VertexId v, const Vec3& p, double beat) const {
 
 bool Mover::boundary_only(TetId t) const {
   for (int i = 0; i < 4; ++i)
-    if (r_.vertex_dimension(tri_.vertex(t, i)) > 2) return false;
+    if (c_.vertex_dimension(tri_.vertex(t, i)) > 2) return false;
   return true;
 }
 
@@ -182,29 +187,27 @@ double Mover::mesh_min() const {
 }
 
 bool Mover::on_one_patch(VertexId v) const {
-  const int patch = r_.vertex_index(v);
+  const int patch = c_.vertex_index(v);
   for (TetId t : star(v)) {
-    const uint8_t mask = r_.complex_mask(t);
+    const uint8_t mask = c_.complex_mask(t);
     if (!mask) continue;
     for (int f = 0; f < 4; ++f)
-      if ((mask >> f & 1) && tri_.vertex(t, f) != v && r_.facet(t, f).patch != patch) return false;
+      if ((mask >> f & 1) && tri_.vertex(t, f) != v && c_.facet(t, f).patch != patch) return false;
   }
   return true;
 }
 
 std::optional<Vec3> Mover::normal(VertexId v) const {
-  const int patch = r_.vertex_index(v);
+  const int patch = c_.vertex_index(v);
   Vec3 sum{0, 0, 0};
   bool any = false;
   for (int pass = 0; pass < 2 && !any; ++pass) {
     for (TetId t : star(v)) {
-      if (!r_.complex_mask(t)) continue;
-      const int lt = std::max(r_.label(t), 0);
+      if (!c_.complex_mask(t)) continue;
       for (int f = 0; f < 4; ++f) {
-        if (!r_.in_complex(t, f) || tri_.vertex(t, f) == v) continue;  // facet must contain v
-        if (pass == 0 && r_.facet(t, f).patch != patch) continue;
-        const int ln = std::max(r_.label(tri_.neighbor(t, f)), 0);
-        if (lt <= ln) continue;  // each facet once, from its larger-label side
+        if (!c_.in_complex(t, f) || tri_.vertex(t, f) == v) continue;  // facet must contain v
+        if (pass == 0 && c_.facet(t, f).patch != patch) continue;
+        if (!c_.owns(t, f)) continue;  // each facet once, from its owner
         // kFacet order puts vertex f on the positive side: the right-hand
         // normal of (k0, k1, k2) points into t; we want it pointing out of t.
         const Vec3& a = tri_.point(tri_.vertex(t, kFacet[f][0]));
@@ -221,10 +224,7 @@ std::optional<Vec3> Mover::normal(VertexId v) const {
 }
 
 std::optional<Vec3> Mover::project(VertexId v, const Vec3& p, const Vec3& n, double reach) const {
-  const auto s = domain_.intersect(p - reach * n, p + reach * n);
-  if (!s) return std::nullopt;
-  if (on_surface(v) && s->patch != r_.vertex_index(v)) return std::nullopt;
-  return s->point;
+  return domain_.project(p, c_.vertex_index(v), n, reach);
 }
 
 bool Mover::apply(VertexId v, const Vec3& p, double w) {
@@ -236,7 +236,7 @@ bool Mover::apply(VertexId v, const Vec3& p, double w) {
   if (status != triangulation::InsertStatus::inserted)
     throw InternalError("optimizer: vertex " + std::to_string(v) +
                         " left the triangulation when moved (hidden or duplicate)");
-  r_.relabel_after_move();
+  c_.relabel(tri_.last_removed_tets(), tri_.last_created_tets(), record_);
   return true;
 }
 
@@ -254,13 +254,13 @@ bool Mover::region_sound(VertexId v) const {
   const auto created = tri_.last_created_tets();
   scratch_.clear();
   for (TetId t : created) {
-    const uint8_t mask = r_.complex_mask(t);
+    const uint8_t mask = c_.complex_mask(t);
     for (int i = 0; i < 4; ++i) {
       const VertexId u = tri_.vertex(t, i);
       if (u == kGhost) continue;
       if (mask & ~(1u << i) & 0xf)  // a facet of the complex through u
-        if (r_.vertex_dimension(u) > 2) return false;
-      if (r_.vertex_dimension(u) <= 2) scratch_.push_back(u);
+        if (c_.vertex_dimension(u) > 2) return false;
+      if (c_.vertex_dimension(u) <= 2) scratch_.push_back(u);
     }
   }
   std::sort(scratch_.begin(), scratch_.end());
@@ -269,7 +269,7 @@ bool Mover::region_sound(VertexId v) const {
     bool has = false;
     for (TetId t : created) {
       const int i = tri_.index_of(t, u);
-      if (i >= 0 && (r_.complex_mask(t) & ~(1u << i) & 0xf)) {
+      if (i >= 0 && (c_.complex_mask(t) & ~(1u << i) & 0xf)) {
         has = true;
         break;
       }
@@ -277,7 +277,7 @@ bool Mover::region_sound(VertexId v) const {
     if (has) continue;
     for (TetId t : star(u)) {
       const int i = tri_.index_of(t, u);
-      if (r_.complex_mask(t) & ~(1u << i) & 0xf) {
+      if (c_.complex_mask(t) & ~(1u << i) & 0xf) {
         has = true;
         break;
       }
@@ -312,12 +312,12 @@ double Mover::exchanged_share(VertexId moved) const {
     for (int j = 0; j < 4; ++j) x[j] = q[j] == moved ? before : tri_.point(q[j]);
     const double vol = volume(x[0], x[1], x[2], x[3]);
     region += vol;
-    add(std::max(r_.label_before_move(old_slots_[i]), 0), -vol);
+    add(std::max(record_.label_before(old_slots_[i]), 0), -vol);
   }
   for (TetId t : tri_.last_created_tets()) {
     if (tri_.is_infinite(t)) continue;
     const VertexId* q = tri_.vertices(t);
-    add(std::max(r_.label(t), 0),
+    add(std::max(c_.label(t), 0),
         volume(tri_.point(q[0]), tri_.point(q[1]), tri_.point(q[2]), tri_.point(q[3])));
   }
   double moved_volume = 0;
@@ -328,7 +328,7 @@ double Mover::exchanged_share(VertexId moved) const {
 bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool allow_equal,
                      double* created_min_out, double max_exchange) {
   ++attempts_;
-  if (r_.vertex_dimension(v) == 3 && domain_.subdomain(p) != r_.vertex_index(v)) return false;
+  if (c_.vertex_dimension(v) == 3 && domain_.subdomain(p) != c_.vertex_index(v)) return false;
   // The angles need the labels only: a move they refuse is undone before the
   // facets are computed (most refusals), and restoring the labels costs no
   // oracle call.
@@ -344,15 +344,16 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
     ++undone_;
     tri_.undo_move();
     forget_stars();
-    r_.restore_after_undo();
+    c_.restore(tri_.last_removed_tets(), tri_.last_created_tets(), tri_.last_undo_origins(),
+               record_);
     return false;
   }
-  r_.refacet_after_move();
+  c_.refacet(record_);
   if (region_sound(v)) return true;
   ++undone_;
   tri_.undo_move();
   forget_stars();
-  r_.update_after_move();
+  c_.update(tri_.last_removed_tets(), tri_.last_created_tets());
   return false;
 }
 

@@ -11,7 +11,7 @@
 #include <optional>
 #include <vector>
 
-#include "mesher/refiner.hpp"
+#include "mesher/mesh_complex.hpp"
 #include "tessa/domain.hpp"
 
 namespace tessa::optimize {
@@ -25,17 +25,22 @@ double fast_min_dihedral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 
 class Mover {
  public:
-  explicit Mover(mesher::Refiner& refiner);
+  // Gives the complex an oracle cache for the Mover's lifetime (undos ask the
+  // same questions again).
+  explicit Mover(mesher::MeshComplex& complex);
+  ~Mover();
+  Mover(const Mover&) = delete;
+  Mover& operator=(const Mover&) = delete;
 
   const triangulation::Triangulation& tri() const { return tri_; }
-  const mesher::Refiner& complex() const { return r_; }
+  const mesher::MeshComplex& complex() const { return c_; }
   const Domain& domain() const { return domain_; }
 
-  bool in_mesh(TetId t) const { return r_.label(t) > 0; }
+  bool in_mesh(TetId t) const { return c_.in_domain(t); }
   // fast_min_dihedral of a finite tetrahedron, cached per slot and version
   // (the scans over all tetrahedra are the optimizers' most frequent call).
   double angle(TetId t) const {
-    const uint32_t ver = r_.version(t) + 1;
+    const uint32_t ver = c_.version(t) + 1;
     if (t < cache_version_.size() && cache_version_[t] == ver) return cache_angle_[t];
     return compute_angle(t, ver);
   }
@@ -58,7 +63,7 @@ class Mover {
   // subdomain's volume on torus+sphere), and their surface neighbours too
   // (smoother.cpp).
   bool movable(VertexId v) const {
-    const int d = r_.vertex_dimension(v);
+    const int d = c_.vertex_dimension(v);
     return d == 3 || (d == 2 && on_one_patch(v));
   }
   // Whether the perturber may: every surface vertex, on its own patch, those
@@ -68,14 +73,14 @@ class Mover {
   // on torus+sphere at sizes 0.16-0.3 letting them move raised the final
   // minimum dihedral angle from a mean of 12.8 to 13.7 degrees (14.1 without
   // the cap), their mean distance to the curve within 0.0005 of before.
-  bool perturbable(VertexId v) const { return r_.vertex_dimension(v) >= 2; }
+  bool perturbable(VertexId v) const { return c_.vertex_dimension(v) >= 2; }
   bool on_one_patch(VertexId v) const;
-  bool on_surface(VertexId v) const { return r_.vertex_dimension(v) == 2; }
+  bool on_surface(VertexId v) const { return c_.vertex_dimension(v) == 2; }
   // Unit normal of the surface at surface vertex v (from its facets of the
   // complex on its own patch), or nullopt when it has none.
   std::optional<Vec3> normal(VertexId v) const;
-  // p brought back onto v's surface patch along the normal n, searching
-  // within `reach`; nullopt when the oracle finds no crossing of v's patch.
+  // p brought back onto surface vertex v's patch (Domain::project, with the
+  // normal n and `reach`); nullopt when the domain finds no point of it.
   std::optional<Vec3> project(VertexId v, const Vec3& p, const Vec3& n, double reach) const;
 
   // Moves v to (p, w). Kept when: every facet of the complex in the changed
@@ -108,8 +113,9 @@ class Mover {
   double exchanged_share(VertexId moved) const;
   bool apply(VertexId v, const Vec3& p, double w);  // false: refused, nothing changed
 
-  mesher::Refiner& r_;
+  mesher::MeshComplex& c_;
   triangulation::Triangulation& tri_;
+  mesher::MoveRecord record_;  // what the last move's relabelling replaced
   const Domain& domain_;
   struct StarTet {
     TetId t;

@@ -1,8 +1,8 @@
 // The four optimizers over the mesh complex (optimize layer). Each works on a
 // Mover (mover.hpp), which keeps the complex up to date and every move sound,
-// and returns what it did and why it stopped. The driver (make_mesh.cpp) and
-// the standalone functions (optimize_mesh.cpp) call them in the order ODT,
-// Lloyd, perturb, exude.
+// and returns what it did and why it stopped. The pipeline (src/pipeline)
+// checks their options before any of them runs, and calls them in the order
+// ODT, Lloyd, (pre-exude,) perturb, exude.
 #pragma once
 
 #include <cstdint>
@@ -12,11 +12,6 @@
 #include "tessa/options.hpp"
 
 namespace tessa::optimize {
-
-// Throws CriteriaError for out-of-range parameters.
-void check_options(const SmootherOptions& o, const char* name);
-void check_options(const PerturberOptions& o);
-void check_options(const ExuderOptions& o);
 
 enum class Smoother { odt, lloyd };
 OptimizerReport smooth(Mover& mover, Smoother kind, const SmootherOptions& options,

@@ -239,7 +239,6 @@ bool Perturber::try_at(VertexId v, const Vec3& q, double before) {
 
 OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
                         const ProgressCallback& progress) {
-  check_options(o);
   RunClock clock(o.time_limit);
   OptimizerReport rep;
   rep.name = "perturb";

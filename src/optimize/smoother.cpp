@@ -132,7 +132,6 @@ std::vector<uint8_t> smoothable(const Mover& m) {
 OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
                        const ProgressCallback& progress) {
   const char* name = kind == Smoother::odt ? "odt" : "lloyd";
-  check_options(o, name);
   RunClock clock(o.time_limit);
   OptimizerReport rep;
   rep.name = name;

@@ -85,10 +85,8 @@ TEST(ImplicitDomain, LabelsAndPatches) {
   EXPECT_EQ(d->subdomain({1.1, 0, 0}), 0);
   EXPECT_EQ(d->subdomain({5, 5, 5}), 0);
   EXPECT_EQ(d->subdomain({std::numeric_limits<double>::infinity(), 0, 0}), 0);
-  EXPECT_EQ(d->patch_between(0, 1), 1);
-  EXPECT_EQ(d->patch_between(1, 0), 1);
-  EXPECT_EQ(d->patch_between(1, 1), 0);
-  EXPECT_EQ(d->patch_between(0, 2), 0);
+  EXPECT_TRUE(d->crossings_follow_labels());
+  EXPECT_TRUE(d->features().empty());
   EXPECT_EQ(d->patch_sides(1), std::make_pair(0, 1));
   EXPECT_EQ(d->patch_sides(2), std::make_pair(0, 0));
   EXPECT_EQ(d->patch_sides(0), std::make_pair(0, 0));
@@ -264,11 +262,9 @@ TEST(MultiDomain, BinaryLabels) {
   EXPECT_EQ(d->subdomain({0, 0, 1.5}), 3);    // both: "--"
   EXPECT_EQ(d->subdomain({0, 2.5, 0}), 0);    // "++"
   EXPECT_EQ(d->subdomain({4.9, 0, 0.5}), 0);  // outside both, inside the bounding sphere
-  EXPECT_EQ(d->patch_between(0, 3), 4);
-  EXPECT_EQ(d->patch_between(2, 3), 6);
-  EXPECT_EQ(d->patch_between(0, 4), 0);  // label 4 does not exist with two functions
+  EXPECT_EQ(d->patch_sides(4), std::make_pair(0, 3));
   EXPECT_EQ(d->patch_sides(6), std::make_pair(2, 3));
-  EXPECT_EQ(d->patch_sides(7), std::make_pair(0, 0));
+  EXPECT_EQ(d->patch_sides(7), std::make_pair(0, 0));  // label 4 does not exist with two functions
 }
 
 TEST(MultiDomain, IntersectionPatches) {
@@ -369,9 +365,8 @@ TEST(MultiDomain, ListedSignVectors) {
   EXPECT_EQ(d->subdomain({0, 0, 0}), 1);
   EXPECT_EQ(d->subdomain({-0.8, 0, 0}), 2);
   EXPECT_EQ(d->subdomain({0.8, 0, 0}), 0);  // "+-" is not listed
-  EXPECT_EQ(d->patch_between(1, 2), 3);
-  EXPECT_EQ(d->patch_between(0, 3), 0);
-  EXPECT_EQ(d->patch_sides(4), std::make_pair(0, 0));
+  EXPECT_EQ(d->patch_sides(3), std::make_pair(1, 2));
+  EXPECT_EQ(d->patch_sides(4), std::make_pair(0, 0));  // label 3 does not exist
 }
 
 TEST(MultiDomain, MalformedSignVectors) {
@@ -414,9 +409,9 @@ TEST(LabeledDomain, OctantLabels) {
   ASSERT_TRUE(hit);
   EXPECT_NEAR(hit->point.x, 0.0, d->error_bound());
   EXPECT_EQ(hit->patch, patch_index(7, 8));
-  EXPECT_EQ(d->patch_between(7, 8), 7 * 8 / 2 + 7 + 1);
-  EXPECT_EQ(d->patch_sides(d->patch_between(3, 100)), std::make_pair(3, 100));
-  EXPECT_EQ(d->patch_between(0, kMaxLabel + 1), 0);
+  EXPECT_EQ(d->patch_sides(7 * 8 / 2 + 7 + 1), std::make_pair(7, 8));
+  EXPECT_EQ(d->patch_sides(patch_index(3, 100)), std::make_pair(3, 100));
+  EXPECT_EQ(patch_index(0, kMaxLabel + 1), 0);
 }
 
 TEST(LabeledDomain, LabelOutOfRange) {

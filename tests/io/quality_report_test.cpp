@@ -119,6 +119,7 @@ TEST(StatsJson, FieldsOfAKnownMesh) {
   EXPECT_EQ(j["initialize_seconds"].number, 0.5);
   EXPECT_EQ(j["refine_seconds"].number, 1.5);
   EXPECT_EQ(j["optimize_seconds"].number, 0.75);
+  EXPECT_EQ(j["extract_seconds"].number, 0.125);
   EXPECT_EQ(j["total_seconds"].number, 3.125);
   EXPECT_EQ(j["subdomains"].size(), 2u);
   EXPECT_EQ(j["subdomains"]["1"].number, 24);

@@ -113,7 +113,12 @@ inline Mesh cube_block_mesh() {
     }
   }
   m.stop_reason = StopReason::max_vertices;
-  m.times = {0.25, 0.5, 1.5, 0.75, 3.125};
+  m.times.protect = 0.25;
+  m.times.initialize = 0.5;
+  m.times.refine = 1.5;
+  m.times.optimize = 0.75;
+  m.times.extract = 0.125;
+  m.times.total = 3.125;
   return m;
 }
 

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "domain/shapes.hpp"
+#include "mesher/initialize.hpp"
+#include "mesher/mesh_complex.hpp"
 #include "mesher/refiner.hpp"
 #include "optimize/mover.hpp"
 #include "optimize/quality.hpp"
@@ -62,27 +64,28 @@ std::set<std::pair<Key, int>> facets(const Mesh& m) {
   return s;
 }
 
-// A domain refined without optimization, with what the refiner refers to.
+// A domain refined without optimization: its mesh complex.
 struct Refined {
   std::unique_ptr<Domain> domain;
-  MeshCriteria criteria;
-  MeshOptions options;
-  std::unique_ptr<mesher::Refiner> refiner;
+  std::unique_ptr<mesher::MeshComplex> complex;
 };
 
 std::unique_ptr<Refined> refined(std::unique_ptr<Domain> domain, double facet_size,
                                  double facet_distance, double cell_size) {
   auto r = std::make_unique<Refined>();
   r->domain = std::move(domain);
-  r->criteria.facet.angle = 30;
-  r->criteria.facet.size = facet_size;
-  r->criteria.facet.distance = facet_distance;
-  r->criteria.cell.radius_edge_ratio = 2;
-  r->criteria.cell.size = cell_size;
-  r->options.optimize = OptimizeOptions::none();
-  r->refiner = std::make_unique<mesher::Refiner>(*r->domain, r->criteria, r->options);
-  r->refiner->initialize();
-  r->refiner->refine();
+  MeshCriteria criteria;
+  criteria.facet.angle = 30;
+  criteria.facet.size = facet_size;
+  criteria.facet.distance = facet_distance;
+  criteria.cell.radius_edge_ratio = 2;
+  criteria.cell.size = cell_size;
+  MeshOptions options;
+  options.optimize = OptimizeOptions::none();
+  r->complex = std::make_unique<mesher::MeshComplex>(*r->domain);
+  RefinementStats stats;
+  mesher::initialize_from_domain(*r->complex, options.seed, stats);
+  mesher::Refiner(*r->complex, criteria, options).refine(stats);
   return r;
 }
 
@@ -90,7 +93,7 @@ TEST(Mover, RefusedMoveRestoresTheComplex) {
   const auto ref =
       refined(make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2}),
               0.25, 0.05, 0.25);
-  mesher::Refiner& r = *ref->refiner;
+  mesher::MeshComplex& r = *ref->complex;
   const Mesh before = r.extract();
   Mover m(r);
   // Every vertex is pushed halfway to a neighbour and asked to beat 180
@@ -107,7 +110,8 @@ TEST(Mover, RefusedMoveRestoresTheComplex) {
     ++tried;
   }
   EXPECT_GT(tried, 10u);
-  ASSERT_TRUE(m.tri().validate().ok);
+  const auto valid = r.validate();
+  ASSERT_TRUE(valid.ok) << valid.message;
   // The same complex, whatever the slots (extract numbers vertices in the
   // order the tetrahedra's slots give): compare by coordinates.
   const Mesh after = r.extract();
@@ -122,7 +126,7 @@ TEST(Mover, MoveThatWouldHideAVertexIsRefused) {
   const auto ref =
       refined(make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2}),
               0.25, 0.05, 0.25);
-  mesher::Refiner& r = *ref->refiner;
+  mesher::MeshComplex& r = *ref->complex;
   Mover m(r);
   std::vector<triangulation::VertexId> around;
   size_t refused = 0;
@@ -142,7 +146,8 @@ TEST(Mover, MoveThatWouldHideAVertexIsRefused) {
     const Vec3 p = m.tri().point(u) + 1e-3 * (m.tri().point(v) - m.tri().point(u));
     ASSERT_FALSE(m.try_move(v, p, 0, -1)) << "vertex " << v;
     ASSERT_TRUE(m.tri().is_active(v) && m.tri().is_active(u));
-    ASSERT_TRUE(m.tri().validate().ok);
+    const auto valid = r.validate();
+    ASSERT_TRUE(valid.ok) << valid.message;
     const Mesh after = r.extract();
     EXPECT_EQ(cells(after), cells(before));
     EXPECT_EQ(facets(after), facets(before));
@@ -157,7 +162,7 @@ TEST(Mover, MoveThatWouldHideAVertexIsRefused) {
 TEST(Mover, VolumeExchangeCap) {
   const auto ref =
       refined(domain::make_shape_domain(*domain::find_shape("torus_sphere")), 0.3, 0.03, 0.6);
-  Mover m(*ref->refiner);
+  Mover m(*ref->complex);
   size_t junction_tried = 0, junction_kept_uncapped = 0, inner_kept = 0;
   std::vector<triangulation::VertexId> around;
   for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity(); ++v) {
@@ -175,7 +180,8 @@ TEST(Mover, VolumeExchangeCap) {
     EXPECT_FALSE(m.try_move(v, *q, 0, -1, false, nullptr, 1e-9)) << "vertex " << v;
     if (junction_tried <= 20 && m.try_move(v, *q, 0, -1, false, nullptr, INFINITY)) {
       ++junction_kept_uncapped;
-      ASSERT_TRUE(m.tri().validate().ok);
+      const auto valid = ref->complex->validate();
+      ASSERT_TRUE(valid.ok) << valid.message;
     }
   }
   EXPECT_GT(junction_tried, 20u);

@@ -1,0 +1,74 @@
+// The initialize stage: first vertices and the complex on them.
+#include "mesher/initialize.hpp"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "tessa/error.hpp"
+
+namespace tessa::mesher {
+
+using triangulation::kNoVertex;
+
+namespace {
+
+// Enough points for the first complex to see every boundary component; the
+// domain adds a few per component (Domain::initial_points).
+constexpr int kInitialPoints = 24;
+
+}  // namespace
+
+void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats) {
+  const std::vector<SurfacePoint> pts = complex.domain().initial_points(kInitialPoints);
+  if (pts.empty())
+    throw DomainError(
+        "the domain is empty: no boundary point was found in its bounding box (check the "
+        "function's sign: it must be negative inside)");
+  std::vector<Vec3> xyz;
+  xyz.reserve(pts.size());
+  for (const auto& s : pts) xyz.push_back(s.point);
+  Triangulation& tri = complex.mutable_triangulation();
+  const auto ids = tri.insert_bulk(xyz, {}, seed);
+  if (tri.dimension() < 3)
+    throw DomainError("the domain's boundary points are all coplanar: cannot start meshing");
+  stats.initial_points += pts.size();
+  stats.initial_points_merged += pts.size() - tri.number_of_vertices();
+  for (size_t i = 0; i < ids.size(); ++i)
+    if (ids[i] != kNoVertex) complex.set_vertex(ids[i], 2, pts[i].patch);
+  complex.rebuild();
+}
+
+void initialize_from_mesh(MeshComplex& complex, const Mesh& mesh, uint64_t seed,
+                          InputWeights weights, const std::string& caller, RefinementStats& stats) {
+  if (mesh.vertices.empty()) throw InputError(caller + ": the mesh has no vertices");
+  const size_t n = mesh.vertices.size();
+  auto check_size = [&](size_t size, const char* name) {
+    if (size != 0 && size != n)
+      throw InputError(caller + ": the mesh has " + std::to_string(size) + " " + name + " for " +
+                       std::to_string(n) + " vertices");
+  };
+  check_size(mesh.vertex_weight.size(), "vertex weights");
+  check_size(mesh.vertex_dimension.size(), "vertex dimensions");
+  check_size(mesh.vertex_index.size(), "vertex indices");
+  std::vector<double> w;
+  if (weights == InputWeights::keep) {
+    w = mesh.vertex_weight;
+  } else {
+    stats.weights_reset += size_t(std::count_if(
+        mesh.vertex_weight.begin(), mesh.vertex_weight.end(), [](double x) { return x != 0; }));
+  }
+  Triangulation& tri = complex.mutable_triangulation();
+  const auto ids = tri.insert_bulk(mesh.vertices, w, seed);
+  if (tri.dimension() < 3) throw InputError(caller + ": the mesh's vertices are coplanar");
+  stats.initial_points += n;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] == kNoVertex) continue;
+    complex.set_vertex(ids[i], mesh.vertex_dimension.empty() ? 3 : mesh.vertex_dimension[i],
+                       mesh.vertex_index.empty() ? 0 : mesh.vertex_index[i]);
+  }
+  stats.initial_points_merged += n - tri.number_of_vertices();
+  complex.rebuild();
+}
+
+}  // namespace tessa::mesher

@@ -1,0 +1,32 @@
+// The initialize stage of the pipeline (mesher layer): the first vertices of
+// the complex, from the domain's boundary sample or from an existing mesh,
+// and the complex computed on them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "mesher/mesh_complex.hpp"
+#include "tessa/mesh.hpp"
+
+namespace tessa::mesher {
+
+// Inserts the domain's initial boundary points (surface vertices on their
+// patch) and computes the complex. Throws DomainError when the domain
+// yields no point (empty, or smaller than its sampling) or only coplanar
+// ones.
+void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats);
+
+// How an existing mesh's weights are taken: kept (the optimizers resume a
+// mesh as it is), or reset to 0 (refinement: its criteria are those of the
+// Delaunay triangulation; the optimization stage exudes again).
+enum class InputWeights { keep, reset };
+
+// Inserts the vertices of `mesh` with their dimension and index and computes
+// the complex. `caller` names the API call in errors: InputError for a mesh
+// without vertices or with coplanar ones, or with per-vertex arrays of the
+// wrong size.
+void initialize_from_mesh(MeshComplex& complex, const Mesh& mesh, uint64_t seed,
+                          InputWeights weights, const std::string& caller, RefinementStats& stats);
+
+}  // namespace tessa::mesher

@@ -1,0 +1,153 @@
+// The checks of criteria and options (see checks.hpp), and the public
+// check_criteria / check_run built on them.
+#include "pipeline/checks.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "tessa/error.hpp"
+#include "tessa/tessa.hpp"
+
+namespace tessa::pipeline {
+
+namespace {
+
+// The shortest text that reads back to v ("0.5", "-1", "nan", "inf").
+std::string text(double v) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, r.ptr);
+}
+
+[[noreturn]] void fail(const std::string& field, const std::string& condition,
+                       const std::string& value) {
+  throw CriteriaError(field, "must be " + condition + ", not " + value);
+}
+
+// A constant must be a positive number; a table's values (and its fallback)
+// positive, +infinity allowed (no bound for those indices).
+void positive_size(const Sizing& s, const std::string& field) {
+  if (s.is_constant() && !(s.constant() > 0 && std::isfinite(s.constant())))
+    fail(field, "a positive number", text(s.constant()));
+  for (double v : s.known_values())
+    if (!(v > 0)) fail(field, "positive for every index", text(v));
+}
+
+void non_negative(double v, const std::string& field) {
+  if (!(v >= 0) || std::isinf(v)) fail(field, "a finite number >= 0", text(v));
+}
+
+void seconds(double v, const std::string& field) {
+  if (!(v >= 0) || std::isinf(v)) fail(field, "a finite number of seconds >= 0", text(v));
+}
+
+void sliver_bound(double v, const std::string& field) {
+  if (!(v >= 0 && v < 90)) fail(field, "in [0, 90) degrees", text(v));
+}
+
+}  // namespace
+
+std::vector<std::string> check_criteria(const MeshCriteria& c) {
+  std::vector<std::string> warnings;
+  positive_size(c.facet.size, "facet_size");
+  positive_size(c.facet.distance, "facet_distance");
+  positive_size(c.cell.size, "cell_size");
+  positive_size(c.edge.size, "edge_size");
+  non_negative(c.facet.angle, "facet_angle");
+  non_negative(c.cell.radius_edge_ratio, "cell_radius_edge_ratio");
+  non_negative(c.facet.min_size, "facet_min_size");
+  non_negative(c.cell.min_size, "cell_min_size");
+  non_negative(c.edge.min_size, "edge_min_size");
+  if (c.facet.angle >= 60)
+    fail("facet_angle", "below 60 degrees (no triangle has all its angles above 60)",
+         text(c.facet.angle));
+  if (c.facet.angle > 30)
+    warnings.push_back("facet_angle " + text(c.facet.angle) +
+                       " is over 30 degrees: refinement may not terminate (bound it with "
+                       "max_vertices or time_limit)");
+  if (c.cell.radius_edge_ratio > 0 && c.cell.radius_edge_ratio < 2)
+    warnings.push_back("cell_radius_edge_ratio " + text(c.cell.radius_edge_ratio) +
+                       " is under 2: refinement may not terminate (bound it with max_vertices "
+                       "or time_limit)");
+  if (!c.facet.size.is_set() && !c.facet.distance.is_set() && c.facet.angle == 0 &&
+      !c.cell.size.is_set() && c.cell.radius_edge_ratio == 0)
+    warnings.push_back("no criterion is set: the mesh will be as coarse as the initial points");
+  return warnings;
+}
+
+void check_criteria_for(const MeshCriteria& c, const Domain& domain) {
+  if (!domain.features().empty()) return;
+  if (c.edge.size.is_set())
+    throw CriteriaError("edge_size",
+                        "has no effect: the domain has no sharp features (corners or curves) to "
+                        "protect");
+  if (c.edge.min_size > 0)
+    throw CriteriaError("edge_min_size",
+                        "has no effect: the domain has no sharp features (corners or curves) to "
+                        "protect");
+}
+
+void check_smoother(const SmootherOptions& o, const std::string& name) {
+  seconds(o.time_limit, name + ".time_limit");
+  if (o.max_iteration_number < 0)
+    fail(name + ".max_iteration_number", "an integer >= 0", std::to_string(o.max_iteration_number));
+  if (!(o.convergence > 0 && o.convergence < 1))
+    fail(name + ".convergence", "in (0, 1)", text(o.convergence));
+  if (!(o.freeze_bound >= 0 && o.freeze_bound < 1))
+    fail(name + ".freeze_bound", "in [0, 1)", text(o.freeze_bound));
+}
+
+void check_perturber(const PerturberOptions& o) {
+  seconds(o.time_limit, "perturb.time_limit");
+  sliver_bound(o.sliver_bound, "perturb.sliver_bound");
+}
+
+void check_exuder(const ExuderOptions& o) {
+  seconds(o.time_limit, "exude.time_limit");
+  sliver_bound(o.sliver_bound, "exude.sliver_bound");
+}
+
+void check_optimize(const OptimizeOptions& o) {
+  if (o.odt.enabled) check_smoother(o.odt, "odt");
+  if (o.lloyd.enabled) check_smoother(o.lloyd, "lloyd");
+  if (o.perturb.enabled) check_perturber(o.perturb);
+  if (o.exude.enabled) check_exuder(o.exude);
+}
+
+void check_options(const MeshOptions& o) {
+  seconds(o.time_limit, "time_limit");
+  check_optimize(o.optimize);
+}
+
+}  // namespace tessa::pipeline
+
+namespace tessa {
+
+std::vector<std::string> check_criteria(const MeshCriteria& criteria) {
+  return pipeline::check_criteria(criteria);
+}
+
+std::vector<std::string> check_run(const Domain& domain, const MeshCriteria& criteria,
+                                   const MeshOptions& options) {
+  auto warnings = pipeline::check_criteria(criteria);
+  pipeline::check_criteria_for(criteria, domain);
+  pipeline::check_options(options);
+  return warnings;
+}
+
+MeshCriteria default_criteria(const Domain& domain) {
+  const Bbox box = domain.bbox();
+  const Vec3 side = box.max - box.min;
+  const double r = 0.5 * std::max({side.x, side.y, side.z});
+  MeshCriteria c;
+  c.facet.angle = 30;
+  c.facet.size = r / 20;
+  c.facet.distance = r / 200;
+  c.cell.radius_edge_ratio = 2;
+  c.cell.size = r / 20;
+  return c;
+}
+
+}  // namespace tessa

@@ -1,0 +1,107 @@
+// make_mesh and refine_mesh: the driver over the named stages of the
+// pipeline. Reads top to bottom: check, initialize, protect, refine,
+// optimize, extract; each stage timed in the mesh's report.
+#include <chrono>
+#include <string>
+
+#include "mesher/initialize.hpp"
+#include "mesher/mesh_complex.hpp"
+#include "mesher/refiner.hpp"
+#include "optimize/mover.hpp"
+#include "optimize/optimizers.hpp"
+#include "pipeline/checks.hpp"
+#include "tessa/error.hpp"
+#include "tessa/tessa.hpp"
+
+namespace tessa {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Runs `stage` and adds its duration to `seconds`.
+template <class Stage>
+void timed(double& seconds, Stage&& stage) {
+  const auto t = Clock::now();
+  stage();
+  seconds += seconds_since(t);
+}
+
+void validate_if(bool asked, const mesher::MeshComplex& complex, const char* after) {
+  if (!asked) return;
+  const auto report = complex.validate();
+  if (!report.ok)
+    throw InternalError(std::string("invalid mesh complex after ") + after + ": " + report.message);
+}
+
+// Corners and curves would be protected here, before refinement (the
+// features issue); no domain has them yet, and a domain that reports some
+// is refused rather than meshed without them.
+void protect(const mesher::MeshComplex& complex) {
+  const Features& f = complex.domain().features();
+  if (f.empty()) return;
+  throw DomainError("the domain has " + std::to_string(f.corners.size()) + " corners and " +
+                    std::to_string(f.curves.size()) +
+                    " feature curves, and their protection is not built yet");
+}
+
+Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& options,
+         const Mesh* start) {
+  const auto t0 = Clock::now();
+  pipeline::check_criteria(criteria);
+  pipeline::check_criteria_for(criteria, domain);
+  pipeline::check_options(options);
+
+  mesher::MeshComplex complex(domain);
+  RefinementStats stats;
+  StageTimes times;
+  timed(times.initialize, [&] {
+    if (start)
+      mesher::initialize_from_mesh(complex, *start, options.seed, mesher::InputWeights::reset,
+                                   "refine_mesh", stats);
+    else
+      mesher::initialize_from_domain(complex, options.seed, stats);
+  });
+  timed(times.protect, [&] { protect(complex); });
+  StopReason why = StopReason::done;
+  timed(times.refine, [&] { why = mesher::Refiner(complex, criteria, options).refine(stats); });
+  stats.subdomain_queries = complex.oracle_counts().subdomain;
+  stats.intersect_queries = complex.oracle_counts().intersect;
+  validate_if(options.validate, complex, "refinement");
+
+  std::vector<OptimizerReport> reports;
+  if (why != StopReason::cancelled) {
+    timed(times.optimize, [&] {
+      optimize::Mover mover(complex);
+      optimize::run_optimizers(mover, options.optimize, options.seed, options.progress, reports);
+    });
+    validate_if(options.validate, complex, "optimization");
+  }
+
+  Mesh mesh;
+  timed(times.extract, [&] { mesh = complex.extract(); });
+  mesh.stop_reason = why;
+  mesh.refinement = stats;
+  if (start) mesh.optimization = start->optimization;
+  mesh.optimization.insert(mesh.optimization.end(), reports.begin(), reports.end());
+  times.total = seconds_since(t0);
+  mesh.times = times;
+  return mesh;
+}
+
+}  // namespace
+
+Mesh make_mesh(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& options) {
+  return run(domain, criteria, options, nullptr);
+}
+
+void refine_mesh(Mesh& mesh, const Domain& domain, const MeshCriteria& criteria,
+                 const MeshOptions& options) {
+  mesh = run(domain, criteria, options, &mesh);
+}
+
+}  // namespace tessa
