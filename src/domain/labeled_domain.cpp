@@ -1,6 +1,7 @@
-// The labeled domain (domain layer): labels, bisection, patch numbering, the
-// grid sampling behind initial_points, and the make_*_domain factories of
-// include/tessa/domain.hpp, which all build a LabeledDomain.
+// The labeled domain (domain layer): labels, bisection, patch numbering,
+// initial points (by the boundary sampler, on a grid over the sphere's box)
+// and the make_*_domain factories of include/tessa/domain.hpp, which all build
+// a LabeledDomain.
 #include "domain/labeled_domain.hpp"
 
 #include <algorithm>
@@ -8,13 +9,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <initializer_list>
-#include <limits>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "domain/boundary_sampler.hpp"
 #include "tessa/error.hpp"
 
 namespace tessa::domain {
@@ -24,221 +23,12 @@ namespace {
 constexpr int kBaseResolution = 64;
 constexpr int kFineResolution = 128;
 constexpr int kMaxResolution = 256;
-// A component needs a few points, not one, before Delaunay refinement can see
-// it: with a single vertex on a small closed surface no Voronoi edge of the
-// initial triangulation need cross that surface.
-constexpr int kPointsPerComponent = 8;
+static_assert(kMaxResolution <= kMaxSamplingCells);
 
 std::string format_number(double v) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
-}
-
-// The sampling grid: (cells + 1)^3 vertices covering the sphere's box,
-// numbered i + n1 * (j + n1 * k).
-struct Grid {
-  Vec3 origin;
-  double spacing;
-  int cells;
-
-  int n1() const { return cells + 1; }
-  std::uint32_t id(int i, int j, int k) const {
-    return static_cast<std::uint32_t>(i + n1() * (j + n1() * k));
-  }
-  void coords(std::uint32_t v, int& i, int& j, int& k) const {
-    const auto n = static_cast<std::uint32_t>(n1());
-    i = static_cast<int>(v % n);
-    j = static_cast<int>((v / n) % n);
-    k = static_cast<int>(v / n / n);
-  }
-  Vec3 position(std::uint32_t v) const {
-    int i, j, k;
-    coords(v, i, j, k);
-    return origin + Vec3{i * spacing, j * spacing, k * spacing};
-  }
-};
-
-// A grid segment (an edge, or for small clusters a cell diagonal) whose
-// endpoint labels differ.
-struct Crossing {
-  std::uint32_t u, v;
-  int patch;
-  int cluster = -1;
-};
-
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n) {
-    for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
-  }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  // The smaller index becomes the root, so roots do not depend on the order
-  // of the unions.
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a < b) parent_[b] = a;
-    if (b < a) parent_[a] = b;
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-};
-
-// Twice the grid coordinates of a crossing's midpoint (integers).
-struct Doubled {
-  int x, y, z;
-};
-
-Doubled doubled_midpoint(const Grid& grid, const Crossing& c) {
-  int i0, j0, k0, i1, j1, k1;
-  grid.coords(c.u, i0, j0, k0);
-  grid.coords(c.v, i1, j1, k1);
-  return {i0 + i1, j0 + j1, k0 + k1};
-}
-
-// Spreading: one crossing per (cluster, block) of a grid of blocks `block`
-// half-cells wide (the unit of doubled coordinates); the one whose midpoint is
-// nearest the block centre (lowest index on ties).
-std::uint64_t block_key(const Crossing& c, const Doubled& d, int block) {
-  const auto bx = static_cast<std::uint64_t>(d.x / block);
-  const auto by = static_cast<std::uint64_t>(d.y / block);
-  const auto bz = static_cast<std::uint64_t>(d.z / block);
-  return (static_cast<std::uint64_t>(c.cluster) << 30) | (bx << 20) | (by << 10) | bz;
-}
-
-std::size_t count_blocks(const std::vector<Crossing>& crossings, const std::vector<Doubled>& mid,
-                         int block) {
-  std::vector<std::uint64_t> keys(crossings.size());
-  for (std::size_t m = 0; m < crossings.size(); ++m) {
-    keys[m] = block_key(crossings[m], mid[m], block);
-  }
-  std::sort(keys.begin(), keys.end());
-  return static_cast<std::size_t>(std::unique(keys.begin(), keys.end()) - keys.begin());
-}
-
-std::vector<std::uint32_t> choose_per_block(const std::vector<Crossing>& crossings,
-                                            const std::vector<Doubled>& mid, int block) {
-  struct Entry {
-    std::uint64_t key;
-    double distance;
-    std::uint32_t index;
-  };
-  std::vector<Entry> entries(crossings.size());
-  for (std::size_t m = 0; m < crossings.size(); ++m) {
-    const auto offset = [block](int doubled) {
-      return doubled - (block * (doubled / block) + 0.5 * block);
-    };
-    const double dx = offset(mid[m].x), dy = offset(mid[m].y), dz = offset(mid[m].z);
-    entries[m] = {block_key(crossings[m], mid[m], block), dx * dx + dy * dy + dz * dz,
-                  static_cast<std::uint32_t>(m)};
-  }
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-    if (a.key != b.key) return a.key < b.key;
-    if (a.distance != b.distance) return a.distance < b.distance;
-    return a.index < b.index;
-  });
-  std::vector<std::uint32_t> picked;
-  for (std::size_t e = 0; e < entries.size(); ++e) {
-    if (e == 0 || entries[e].key != entries[e - 1].key) picked.push_back(entries[e].index);
-  }
-  return picked;
-}
-
-// Morton (Z-order) code of doubled coordinates below 1024: a space-filling
-// curve order, so that an even stride along it thins a point set evenly.
-std::uint64_t morton(const Doubled& d) {
-  std::uint64_t code = 0;
-  for (int bit = 9; bit >= 0; --bit) {
-    code = (code << 3) | (std::uint64_t((d.x >> bit) & 1) << 2) |
-           (std::uint64_t((d.y >> bit) & 1) << 1) | std::uint64_t((d.z >> bit) & 1);
-  }
-  return code;
-}
-
-// About n crossings spread over the whole boundary: the smallest blocks that
-// still leave at least n occupied, one crossing per block, then (blocks come
-// in steps) an even stride along the Morton order down to exactly n.
-void choose_spread(const std::vector<Crossing>& crossings, const std::vector<Doubled>& mid,
-                   int resolution, std::size_t n, std::vector<char>& chosen) {
-  if (n == 0) return;
-  if (n >= crossings.size()) {
-    std::fill(chosen.begin(), chosen.end(), 1);
-    return;
-  }
-  int lo = 1, hi = 2 * resolution;  // count(lo) >= n > count(hi), unless count(hi) >= n
-  if (count_blocks(crossings, mid, hi) >= n) {
-    lo = hi;
-  } else {
-    while (hi - lo > 1) {
-      const int block = (lo + hi) / 2;
-      if (count_blocks(crossings, mid, block) >= n) {
-        lo = block;
-      } else {
-        hi = block;
-      }
-    }
-  }
-  std::vector<std::uint32_t> picked = choose_per_block(crossings, mid, lo);
-  if (picked.size() > n) {
-    std::sort(picked.begin(), picked.end(), [&](std::uint32_t a, std::uint32_t b) {
-      const std::uint64_t ma = morton(mid[a]), mb = morton(mid[b]);
-      return ma != mb ? ma < mb : a < b;
-    });
-    std::vector<std::uint32_t> kept(n);
-    for (std::size_t i = 0; i < n; ++i) kept[i] = picked[i * picked.size() / n];
-    picked = std::move(kept);
-  }
-  for (const std::uint32_t m : picked) chosen[m] = 1;
-}
-
-// Farthest-point sampling inside one cluster until it has `want` chosen
-// crossings (Gonzalez's greedy 2-approximation of the k-centre problem).
-void spread_in_cluster(const std::vector<Doubled>& doubled,
-                       const std::vector<std::uint32_t>& members, std::size_t want,
-                       std::vector<char>& chosen) {
-  std::vector<Vec3> mid(members.size());
-  for (std::size_t m = 0; m < members.size(); ++m) {
-    const Doubled& d = doubled[members[m]];
-    mid[m] = Vec3{double(d.x), double(d.y), double(d.z)};
-  }
-  std::vector<double> gap(members.size(), std::numeric_limits<double>::infinity());
-  std::size_t have = 0;
-  const auto take = [&](std::size_t m) {
-    chosen[members[m]] = 1;
-    ++have;
-    for (std::size_t o = 0; o < members.size(); ++o) {
-      gap[o] = std::min(gap[o], squared_distance(mid[o], mid[m]));
-    }
-  };
-  for (std::size_t m = 0; m < members.size(); ++m) {
-    if (chosen[members[m]]) take(m);
-  }
-  if (have == 0) {  // start from the crossing nearest the cluster's centroid
-    Vec3 centroid;
-    for (const Vec3& p : mid) centroid += p;
-    centroid = centroid / double(mid.size());
-    std::size_t best = 0;
-    for (std::size_t m = 1; m < mid.size(); ++m) {
-      if (squared_distance(mid[m], centroid) < squared_distance(mid[best], centroid)) best = m;
-    }
-    take(best);
-  }
-  while (have < want) {
-    std::size_t far = 0;
-    for (std::size_t m = 1; m < members.size(); ++m) {
-      if (gap[m] > gap[far]) far = m;
-    }
-    if (gap[far] == 0.0) break;  // every crossing already chosen
-    take(far);
-  }
 }
 
 void check_sphere(const BoundingSphere& sphere, double relative_error) {
@@ -507,194 +297,13 @@ std::vector<SurfacePoint> LabeledDomain::sample_boundary(int n, int resolution) 
     throw DomainError("sampling resolution " + std::to_string(resolution) + " is not in 2.." +
                       std::to_string(kMaxResolution));
   }
-  n = std::max(n, 0);
-  const Bbox box = bbox();
-  const Grid grid{box.min, 2.0 * sphere_.radius / resolution, resolution};
-  const int n1 = grid.n1();
-  const std::uint32_t stride[3] = {1, static_cast<std::uint32_t>(n1),
-                                   static_cast<std::uint32_t>(n1) * n1};
-
-  std::vector<int> labels(static_cast<std::size_t>(n1) * n1 * n1);
-  for (int k = 0; k < n1; ++k) {
-    for (int j = 0; j < n1; ++j) {
-      for (int i = 0; i < n1; ++i) {
-        const std::uint32_t v = grid.id(i, j, k);
-        labels[v] = subdomain(grid.position(v));
-      }
-    }
-  }
-
-  // Crossing grid edges, in increasing order of their id 3 * v + axis.
-  std::vector<Crossing> crossings;
-  std::vector<std::uint32_t> edge_ids;
-  for (int k = 0; k < n1; ++k) {
-    for (int j = 0; j < n1; ++j) {
-      for (int i = 0; i < n1; ++i) {
-        const std::uint32_t v = grid.id(i, j, k);
-        const int ijk[3] = {i, j, k};
-        for (int axis = 0; axis < 3; ++axis) {
-          if (ijk[axis] == resolution) continue;
-          const std::uint32_t w = v + stride[axis];
-          if (labels[v] == labels[w]) continue;
-          crossings.push_back({v, w, patch_index(labels[v], labels[w])});
-          edge_ids.push_back(3 * v + static_cast<std::uint32_t>(axis));
-        }
-      }
-    }
-  }
-  if (crossings.empty()) return {};
-
-  // Clusters: crossings of the same patch on the edges of one cell belong
-  // together; edges are shared by neighbouring cells, so a cluster follows a
-  // connected patch component across the grid.
-  UnionFind sets(crossings.size());
-  const auto crossing_of = [&](std::uint32_t v, int axis) {
-    const std::uint32_t id = 3 * v + static_cast<std::uint32_t>(axis);
-    const auto it = std::lower_bound(edge_ids.begin(), edge_ids.end(), id);
-    return static_cast<std::uint32_t>(it - edge_ids.begin());
-  };
-  for (int k = 0; k < resolution; ++k) {
-    for (int j = 0; j < resolution; ++j) {
-      for (int i = 0; i < resolution; ++i) {
-        const std::uint32_t v0 = grid.id(i, j, k);
-        bool uniform = true;
-        for (int c = 1; c < 8 && uniform; ++c) {
-          const std::uint32_t corner =
-              v0 + (c & 1 ? stride[0] : 0) + (c & 2 ? stride[1] : 0) + (c & 4 ? stride[2] : 0);
-          uniform = labels[corner] == labels[v0];
-        }
-        if (uniform) continue;
-        std::uint32_t found[12];
-        int count = 0;
-        for (int axis = 0; axis < 3; ++axis) {
-          const std::uint32_t s1 = stride[(axis + 1) % 3], s2 = stride[(axis + 2) % 3];
-          for (const std::uint32_t start : {v0, v0 + s1, v0 + s2, v0 + s1 + s2}) {
-            if (labels[start] != labels[start + stride[axis]]) {
-              found[count++] = crossing_of(start, axis);
-            }
-          }
-        }
-        for (int a = 0; a < count; ++a) {
-          for (int b = a + 1; b < count; ++b) {
-            if (crossings[found[a]].patch == crossings[found[b]].patch) {
-              sets.unite(found[a], found[b]);
-            }
-          }
-        }
-      }
-    }
-  }
-  // Cluster numbers in order of each cluster's first crossing.
-  std::vector<int> cluster_of_root(crossings.size(), -1);
-  int clusters = 0;
-  for (std::size_t m = 0; m < crossings.size(); ++m) {
-    const std::uint32_t root = sets.find(static_cast<std::uint32_t>(m));
-    if (cluster_of_root[root] < 0) cluster_of_root[root] = clusters++;
-    crossings[m].cluster = cluster_of_root[root];
-  }
-  std::vector<std::vector<std::uint32_t>> members(clusters);
-  for (std::size_t m = 0; m < crossings.size(); ++m) {
-    members[crossings[m].cluster].push_back(static_cast<std::uint32_t>(m));
-  }
-
-  // Small clusters (a component about a cell across) have too few edge
-  // crossings to spread points on: add the cell diagonals from their grid
-  // vertices that cross the same patch (labels are already known there).
-  for (int c = 0; c < clusters; ++c) {
-    if (members[c].size() >= static_cast<std::size_t>(kPointsPerComponent)) continue;
-    const int patch = crossings[members[c].front()].patch;
-    std::set<std::pair<std::uint32_t, std::uint32_t>> segments;
-    for (const std::uint32_t m : members[c]) {
-      for (const std::uint32_t x : {crossings[m].u, crossings[m].v}) {
-        int i, j, k;
-        grid.coords(x, i, j, k);
-        for (int dz = -1; dz <= 1; ++dz) {
-          for (int dy = -1; dy <= 1; ++dy) {
-            for (int dx = -1; dx <= 1; ++dx) {
-              if (std::abs(dx) + std::abs(dy) + std::abs(dz) < 2) continue;  // not a diagonal
-              const int a = i + dx, b = j + dy, e = k + dz;
-              if (a < 0 || b < 0 || e < 0 || a > resolution || b > resolution || e > resolution) {
-                continue;
-              }
-              const std::uint32_t w = grid.id(a, b, e);
-              if (patch_index(labels[x], labels[w]) != patch) continue;
-              segments.insert({std::min(x, w), std::max(x, w)});
-            }
-          }
-        }
-      }
-    }
-    for (const auto& [u, w] : segments) {
-      members[c].push_back(static_cast<std::uint32_t>(crossings.size()));
-      crossings.push_back({u, w, patch, c});
-    }
-  }
-
-  // Choose about n crossings spread over the boundary, then make sure every
-  // cluster has its few.
-  std::vector<Doubled> mid(crossings.size());
-  for (std::size_t m = 0; m < crossings.size(); ++m) mid[m] = doubled_midpoint(grid, crossings[m]);
-  std::vector<char> chosen(crossings.size(), 0);
-  choose_spread(crossings, mid, resolution, static_cast<std::size_t>(n), chosen);
-  for (int c = 0; c < clusters; ++c) {
-    const std::size_t want =
-        std::min(members[c].size(), static_cast<std::size_t>(kPointsPerComponent));
-    std::size_t have = 0;
-    for (const std::uint32_t m : members[c]) have += chosen[m];
-    if (have < want) spread_in_cluster(mid, members[c], want, chosen);
-  }
-
-  // One point per cluster first (its lowest chosen crossing), then the rest
-  // in crossing order.
-  std::vector<std::uint32_t> order;
-  std::vector<char> listed(crossings.size(), 0);
-  for (int c = 0; c < clusters; ++c) {
-    std::uint32_t first = std::numeric_limits<std::uint32_t>::max();
-    for (const std::uint32_t m : members[c]) {
-      if (chosen[m]) first = std::min(first, m);
-    }
-    order.push_back(first);
-    listed[first] = 1;
-  }
-  for (std::size_t m = 0; m < crossings.size(); ++m) {
-    if (chosen[m] && !listed[m]) order.push_back(static_cast<std::uint32_t>(m));
-  }
-
-  std::vector<SurfacePoint> points;
-  points.reserve(order.size());
-  for (const std::uint32_t m : order) {
-    const std::optional<SurfacePoint> hit =
-        intersect(grid.position(crossings[m].u), grid.position(crossings[m].v));
-    if (hit) points.push_back(*hit);  // always, unless the labeling is not a function of p
-  }
-
-  // Crossings that end at a common grid vertex lying on the surface can
-  // converge to one point: drop every point within the error bound of an
-  // earlier one (sweep along x).
-  std::vector<std::size_t> by_x(points.size());
-  for (std::size_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
-  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
-    if (points[a].point.x != points[b].point.x) return points[a].point.x < points[b].point.x;
-    return a < b;
-  });
-  std::vector<char> dropped(points.size(), 0);
-  const double tolerance2 = error_bound_ * error_bound_;
-  for (std::size_t s = 0; s < by_x.size(); ++s) {
-    for (std::size_t t = s + 1; t < by_x.size(); ++t) {
-      const SurfacePoint& a = points[by_x[s]];
-      const SurfacePoint& b = points[by_x[t]];
-      if (b.point.x - a.point.x > error_bound_) break;
-      if (squared_distance(a.point, b.point) <= tolerance2) {
-        dropped[std::max(by_x[s], by_x[t])] = 1;
-      }
-    }
-  }
-  std::vector<SurfacePoint> result;
-  result.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!dropped[i]) result.push_back(points[i]);
-  }
-  return result;
+  const double spacing = 2.0 * sphere_.radius / resolution;
+  const SamplingGrid grid{
+      bbox().min, {spacing, spacing, spacing}, {resolution, resolution, resolution}};
+  const BoundaryQueries queries{[this](const Vec3& a, const Vec3& b) { return intersect(a, b); },
+                                patch_index, error_bound_};
+  return sample_grid_boundary(
+      grid, [this](const Vec3& p) { return subdomain(p); }, queries, n);
 }
 
 // ---------------------------------------------------------------------------

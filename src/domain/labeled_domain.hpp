@@ -1,7 +1,7 @@
 // The labeled domain (domain layer): the one oracle model behind implicit,
 // multi-function and labeling-function domains. A point's subdomain is a label
 // function restricted to a bounding sphere; surfaces are found by bisection,
-// initial points by sampling the sphere's box on a grid.
+// initial points by the boundary sampler on a grid over the sphere's box.
 #pragma once
 
 #include <cstdint>
@@ -78,22 +78,11 @@ class LabeledDomain final : public Domain {
   std::pair<int, int> patch_sides(int patch) const override;
   double error_bound() const override { return error_bound_; }
 
-  // Boundary points from a grid of `resolution` cells along each side of
-  // bbox() (2..256; DomainError otherwise), deterministic:
-  //  - grid edges whose endpoint labels differ are grouped into clusters (two
-  //    crossings of one patch on edges of a common cell are connected): one
-  //    cluster per boundary component at grid resolution, per patch;
-  //  - about n crossings are spread over the whole boundary: one per
-  //    (cluster, block) of a coarser grid of blocks, the block size being the
-  //    smallest that still leaves at least n blocks occupied, then thinned to
-  //    n by an even stride along the Morton order;
-  //  - every cluster then gets at least min(8, its crossings) by farthest-
-  //    point sampling (clusters with fewer than 8 edge crossings also use the
-  //    cell diagonals around them);
-  //  - each chosen crossing is bisected (intersect), points within
-  //    error_bound() of an earlier one are dropped, and one point per cluster
-  //    comes first in the list.
-  // Empty when no grid edge crosses the boundary.
+  // sample_grid_boundary (boundary_sampler.hpp, which says what it
+  // guarantees) on a grid of `resolution` cells along each side of bbox()
+  // (2..256; DomainError otherwise), labeled by subdomain(), with intersect()
+  // and patch_index, points within error_bound() of an earlier one dropped.
+  // Deterministic; empty when no grid edge crosses the boundary.
   std::vector<SurfacePoint> sample_boundary(int n, int resolution) const;
 
   const BoundingSphere& sphere() const { return sphere_; }
