@@ -167,9 +167,10 @@ std::uint64_t morton(const Doubled& d) {
   return code;
 }
 
-// About n crossings spread over the whole boundary: the smallest blocks that
-// still leave at least n occupied, one crossing per block, then (blocks come
-// in steps) an even stride along the Morton order down to exactly n.
+// About n crossings spread over the whole boundary: blocks of a size found by
+// bisection (at least n occupied, fewer at one half-cell more; the whole grid
+// when that still leaves n), one crossing per block, then (blocks come in
+// steps) an even stride along the Morton order down to exactly n.
 void choose_spread(const std::vector<Crossing>& crossings, const std::vector<Doubled>& mid,
                    int max_cells, std::size_t n, std::vector<char>& chosen) {
   if (n == 0) return;

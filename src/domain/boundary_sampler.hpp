@@ -57,10 +57,10 @@ struct BoundaryQueries {
 //    far as the grid resolves it, and every component that a grid edge
 //    crosses has one;
 //  - spread: min(n, crossings) of them over the whole boundary, one per
-//    (cluster, block) of a coarser grid of blocks, the smallest blocks that
-//    still leave at least n occupied, thinned to n by an even stride along
-//    the Morton order; blocks and distances are measured in grid cells, not
-//    lengths;
+//    (cluster, block) of a coarser grid of blocks, of a size found by
+//    bisection (at least n occupied, fewer at one half-cell more), thinned
+//    to n by an even stride along the Morton order; blocks and distances
+//    are measured in grid cells, not lengths;
 //  - a few per cluster: every cluster then has at least min(8, its
 //    crossings) chosen, the missing ones by farthest-point sampling; a
 //    cluster of fewer than 8 edges also has the cell diagonals from its grid
