@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tessa/error.hpp"
+#include "util/format.hpp"
 
 namespace tessa::domain {
 
@@ -433,20 +434,6 @@ std::vector<SurfacePoint> drop_duplicates(const std::vector<SurfacePoint>& point
   return result;
 }
 
-std::string format_number(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-std::string format_vector(const Vec3& v) {
-  std::string text = "(";
-  text.append(format_number(v.x)).append(", ");
-  text.append(format_number(v.y)).append(", ");
-  text.append(format_number(v.z)).append(")");
-  return text;
-}
-
 void check_grid(const SamplingGrid& grid) {
   for (int axis = 0; axis < 3; ++axis) {
     const int cells = grid.cells[axis];
@@ -457,11 +444,12 @@ void check_grid(const SamplingGrid& grid) {
     }
   }
   if (!is_finite(grid.origin)) {
-    throw DomainError("sampling grid origin " + format_vector(grid.origin) + " is not finite");
+    throw DomainError("sampling grid origin " + util::format_point(grid.origin) + " is not finite");
   }
   const Vec3& s = grid.spacing;
   if (!(s.x > 0.0 && s.y > 0.0 && s.z > 0.0) || !is_finite(s)) {
-    throw DomainError("sampling grid spacing " + format_vector(s) + " must be positive and finite");
+    throw DomainError("sampling grid spacing " + util::format_point(s) +
+                      " must be positive and finite");
   }
 }
 
@@ -479,7 +467,7 @@ std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
     throw DomainError("boundary sampling needs both an intersect query and a patch numbering");
   }
   if (!(queries.tolerance >= 0.0) || !std::isfinite(queries.tolerance)) {
-    throw DomainError("boundary sampling tolerance " + format_number(queries.tolerance) +
+    throw DomainError("boundary sampling tolerance " + util::format_number(queries.tolerance) +
                       " must be non-negative and finite");
   }
   const Lattice lattice(grid);

@@ -5,16 +5,16 @@
 #include <limits>
 #include <string>
 
-#include "domain/labeled_domain.hpp"
 #include "tessa/domain.hpp"
 #include "tessa/error.hpp"
+#include "util/format.hpp"
 
 namespace tessa {
 
 std::optional<SurfacePoint> Domain::intersect_ray(const Vec3& origin, const Vec3& direction) const {
   if (!is_finite(origin) || !is_finite(direction)) {
-    throw DomainError("ray query with a non-finite origin " + domain::format_point(origin) +
-                      " or direction " + domain::format_point(direction));
+    throw DomainError("ray query with a non-finite origin " + util::format_point(origin) +
+                      " or direction " + util::format_point(direction));
   }
   if (direction == Vec3{}) return std::nullopt;  // a ray of zero direction crosses nothing
   // Slab clipping: the ray's parameter range inside each pair of box planes.

@@ -16,8 +16,8 @@
 #include <unordered_map>
 #include <utility>
 
-#include "domain/labeled_domain.hpp"
 #include "tessa/error.hpp"
+#include "util/format.hpp"
 
 namespace tessa::domain {
 
@@ -65,7 +65,7 @@ class Expression {
     try {
       return local()(p);
     } catch (const mu::Parser::exception_type& e) {
-      throw DomainError("expression '" + text_ + "' failed at " + format_point(p) + ": " +
+      throw DomainError("expression '" + text_ + "' failed at " + util::format_point(p) + ": " +
                         e.GetMsg());
     }
   }

@@ -15,8 +15,12 @@
 
 #include "domain/boundary_sampler.hpp"
 #include "tessa/error.hpp"
+#include "util/format.hpp"
 
 namespace tessa::domain {
+
+using util::format_number;
+using util::format_point;
 
 namespace {
 
@@ -24,12 +28,6 @@ constexpr int kBaseResolution = 64;
 constexpr int kFineResolution = 128;
 constexpr int kMaxResolution = 256;
 static_assert(kMaxResolution <= kMaxSamplingCells);
-
-std::string format_number(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
 
 void check_sphere(const BoundingSphere& sphere, double relative_error) {
   if (!is_finite(sphere.center)) {
@@ -62,15 +60,6 @@ std::pair<int, int> patch_labels(int patch) {
   while (hi * (hi - 1) / 2 > t) --hi;
   while ((hi + 1) * hi / 2 <= t) ++hi;
   return {static_cast<int>(t - hi * (hi - 1) / 2), static_cast<int>(hi)};
-}
-
-std::string format_point(const Vec3& p) {
-  // Built by appending: GCC 12's -Wrestrict misfires on "literal" + string&&.
-  std::string text = "(";
-  text.append(format_number(p.x)).append(", ");
-  text.append(format_number(p.y)).append(", ");
-  text.append(format_number(p.z)).append(")");
-  return text;
 }
 
 LabeledDomain::LabeledDomain(LabelingFunction label, BoundingSphere sphere, double relative_error,

@@ -27,10 +27,6 @@ int patch_index(int a, int b);
 // no pair of labels in 0..kMaxLabel has.
 std::pair<int, int> patch_labels(int patch);
 
-// "(x, y, z)" with the shortest decimal form of each coordinate that reads
-// back exactly; for error messages.
-std::string format_point(const Vec3& p);
-
 // A domain of implicit functions: the label of a point is a function of the
 // signs of the functions there (bit i of the mask set when f_i(p) < 0), which
 // lets intersect() find crossings from function values (see intersect).

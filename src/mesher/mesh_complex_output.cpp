@@ -4,10 +4,10 @@
 #include <cmath>
 #include <string>
 
-#include "domain/labeled_domain.hpp"
 #include "geometry/constructions.hpp"
 #include "mesher/mesh_complex.hpp"
 #include "tessa/error.hpp"
+#include "util/format.hpp"
 
 namespace tessa::mesher {
 
@@ -75,8 +75,8 @@ triangulation::ValidityReport MeshComplex::validate() const {
     } else {
       const Vec3 cc = circumcentre(t);
       if (!(cc == c.cc)) {
-        problem = name + " keeps a label point " + domain::format_point(c.cc) +
-                  " that is not its circumcentre " + domain::format_point(cc);
+        problem = name + " keeps a label point " + util::format_point(c.cc) +
+                  " that is not its circumcentre " + util::format_point(cc);
         return;
       }
       const int label = domain_.subdomain(cc);
@@ -128,8 +128,8 @@ triangulation::ValidityReport MeshComplex::validate() const {
                                      std::to_string(s->patch));
       } else if (s && (s->patch != info->patch || !(s->point == info->center))) {
         problem = name + " keeps patch " + std::to_string(info->patch) + " at " +
-                  domain::format_point(info->center) + " but the domain says patch " +
-                  std::to_string(s->patch) + " at " + domain::format_point(s->point);
+                  util::format_point(info->center) + " but the domain says patch " +
+                  std::to_string(s->patch) + " at " + util::format_point(s->point);
       }
     }
   });

@@ -3,23 +3,16 @@
 #include "pipeline/checks.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <string>
 
 #include "tessa/error.hpp"
 #include "tessa/tessa.hpp"
+#include "util/format.hpp"
 
 namespace tessa::pipeline {
 
 namespace {
-
-// The shortest text that reads back to v ("0.5", "-1", "nan", "inf").
-std::string text(double v) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
-}
 
 [[noreturn]] void fail(const std::string& field, const std::string& condition,
                        const std::string& value) {
@@ -30,21 +23,22 @@ std::string text(double v) {
 // positive, +infinity allowed (no bound for those indices).
 void positive_size(const Sizing& s, const std::string& field) {
   if (s.is_constant() && !(s.constant() > 0 && std::isfinite(s.constant())))
-    fail(field, "a positive number", text(s.constant()));
+    fail(field, "a positive number", util::format_number(s.constant()));
   for (double v : s.known_values())
-    if (!(v > 0)) fail(field, "positive for every index", text(v));
+    if (!(v > 0)) fail(field, "positive for every index", util::format_number(v));
 }
 
 void non_negative(double v, const std::string& field) {
-  if (!(v >= 0) || std::isinf(v)) fail(field, "a finite number >= 0", text(v));
+  if (!(v >= 0) || std::isinf(v)) fail(field, "a finite number >= 0", util::format_number(v));
 }
 
 void seconds(double v, const std::string& field) {
-  if (!(v >= 0) || std::isinf(v)) fail(field, "a finite number of seconds >= 0", text(v));
+  if (!(v >= 0) || std::isinf(v))
+    fail(field, "a finite number of seconds >= 0", util::format_number(v));
 }
 
 void sliver_bound(double v, const std::string& field) {
-  if (!(v >= 0 && v < 90)) fail(field, "in [0, 90) degrees", text(v));
+  if (!(v >= 0 && v < 90)) fail(field, "in [0, 90) degrees", util::format_number(v));
 }
 
 }  // namespace
@@ -62,13 +56,13 @@ std::vector<std::string> check_criteria(const MeshCriteria& c) {
   non_negative(c.edge.min_size, "edge_min_size");
   if (c.facet.angle >= 60)
     fail("facet_angle", "below 60 degrees (no triangle has all its angles above 60)",
-         text(c.facet.angle));
+         util::format_number(c.facet.angle));
   if (c.facet.angle > 30)
-    warnings.push_back("facet_angle " + text(c.facet.angle) +
+    warnings.push_back("facet_angle " + util::format_number(c.facet.angle) +
                        " is over 30 degrees: refinement may not terminate (bound it with "
                        "max_vertices or time_limit)");
   if (c.cell.radius_edge_ratio > 0 && c.cell.radius_edge_ratio < 2)
-    warnings.push_back("cell_radius_edge_ratio " + text(c.cell.radius_edge_ratio) +
+    warnings.push_back("cell_radius_edge_ratio " + util::format_number(c.cell.radius_edge_ratio) +
                        " is under 2: refinement may not terminate (bound it with max_vertices "
                        "or time_limit)");
   if (!c.facet.size.is_set() && !c.facet.distance.is_set() && c.facet.angle == 0 &&
@@ -94,9 +88,9 @@ void check_smoother(const SmootherOptions& o, const std::string& name) {
   if (o.max_iteration_number < 0)
     fail(name + ".max_iteration_number", "an integer >= 0", std::to_string(o.max_iteration_number));
   if (!(o.convergence > 0 && o.convergence < 1))
-    fail(name + ".convergence", "in (0, 1)", text(o.convergence));
+    fail(name + ".convergence", "in (0, 1)", util::format_number(o.convergence));
   if (!(o.freeze_bound >= 0 && o.freeze_bound < 1))
-    fail(name + ".freeze_bound", "in [0, 1)", text(o.freeze_bound));
+    fail(name + ".freeze_bound", "in [0, 1)", util::format_number(o.freeze_bound));
 }
 
 void check_perturber(const PerturberOptions& o) {

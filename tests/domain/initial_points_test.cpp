@@ -11,6 +11,7 @@
 
 #include "domain/labeled_domain.hpp"
 #include "tessa/error.hpp"
+#include "util/format.hpp"
 
 namespace tessa::domain {
 namespace {
@@ -56,7 +57,7 @@ TEST(InitialPoints, EveryComponentOfDisjointBalls) {
     std::vector<int> per_ball(kBalls.size(), 0);
     for (const SurfacePoint& s : points) {
       const int b = ball_of(s.point, d->error_bound());
-      ASSERT_GE(b, 0) << format_point(s.point);
+      ASSERT_GE(b, 0) << util::format_point(s.point);
       ++per_ball[b];
       EXPECT_EQ(s.patch, 1);
     }

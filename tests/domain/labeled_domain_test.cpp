@@ -2,6 +2,7 @@
 // and labeling-function domains, and their errors (sign vectors, NaN, bad
 // parameters).
 #include "domain/labeled_domain.hpp"
+#include "util/format.hpp"
 
 #include <gtest/gtest.h>
 
@@ -426,8 +427,8 @@ TEST(LabeledDomain, LabelOutOfRange) {
 }
 
 TEST(FormatPoint, ShortestRoundTrip) {
-  EXPECT_EQ(format_point({0.1, -2, 1e-20}), "(0.1, -2, 1e-20)");
-  EXPECT_EQ(format_point({std::nan(""), std::numeric_limits<double>::infinity(), 0}),
+  EXPECT_EQ(util::format_point({0.1, -2, 1e-20}), "(0.1, -2, 1e-20)");
+  EXPECT_EQ(util::format_point({std::nan(""), std::numeric_limits<double>::infinity(), 0}),
             "(nan, inf, 0)");
 }
 

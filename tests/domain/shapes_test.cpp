@@ -9,6 +9,7 @@
 #include <set>
 
 #include "domain/labeled_domain.hpp"
+#include "util/format.hpp"
 
 namespace tessa::domain {
 namespace {
@@ -42,7 +43,7 @@ TEST(Shapes, InsideTheirBoundingSphere) {
                                          std::sin(theta) * std::sin(phi), std::cos(theta)};
           for (std::size_t f = 0; f < s.functions.size(); ++f) {
             ASSERT_GT(s.functions[f](p), 0.0)
-                << s.name << " function " << f << " at " << format_point(p);
+                << s.name << " function " << f << " at " << util::format_point(p);
           }
         }
       }
@@ -76,7 +77,7 @@ TEST(Shapes, NonEmptyWithInitialPoints) {
           }
         }
       }
-      EXPECT_TRUE(seen_lo && seen_hi) << s.name << " at " << format_point(p.point);
+      EXPECT_TRUE(seen_lo && seen_hi) << s.name << " at " << util::format_point(p.point);
     }
     EXPECT_GE(*labels.rbegin(), 1);
   }
@@ -116,7 +117,7 @@ TEST(Shapes, KleinGradientMatchesFiniteDifferences) {
       grad[axis] = (k(p + dp) - k(p - dp)) / (2 * h);
     }
     const double expected = std::abs(k(p)) - 0.2 * norm(grad);
-    EXPECT_NEAR(shell(p), expected, 1e-5 * (1 + std::abs(expected))) << format_point(p);
+    EXPECT_NEAR(shell(p), expected, 1e-5 * (1 + std::abs(expected))) << util::format_point(p);
   }
 }
 
