@@ -16,6 +16,17 @@ using triangulation::kGhost;
 
 Mesh MeshComplex::extract() const {
   Mesh m;
+  // Upper bounds: pages reserved but never written cost no memory.
+  m.vertices.reserve(tri_.number_of_vertices());
+  m.vertex_weight.reserve(tri_.number_of_vertices());
+  m.vertex_dimension.reserve(tri_.number_of_vertices());
+  m.vertex_index.reserve(tri_.number_of_vertices());
+  m.tetrahedra.reserve(tri_.number_of_finite_tets());
+  m.tetrahedron_subdomain.reserve(tri_.number_of_finite_tets());
+  m.triangles.reserve(number_of_facets());
+  m.triangle_patch.reserve(number_of_facets());
+  m.triangle_sides.reserve(number_of_facets());
+  // Vertices are numbered in order of first use.
   std::vector<uint32_t> index(tri_.vertex_capacity(), UINT32_MAX);
   auto use = [&](VertexId v) {
     if (index[v] == UINT32_MAX) {
@@ -27,35 +38,47 @@ Mesh MeshComplex::extract() const {
     }
     return index[v];
   };
-  tri_.for_each_finite_tet([&](TetId t) {
-    if (cells_[t].label <= 0) return;
-    std::array<uint32_t, 4> q;
-    for (int i = 0; i < 4; ++i) q[i] = use(tri_.vertex(t, i));
-    m.tetrahedra.push_back(q);
-    m.tetrahedron_subdomain.push_back(cells_[t].label);
+  // One pass over the slots: each cell in the domain, and each facet of the
+  // complex from its owner (slot order is deterministic for a given run).
+  tri_.for_each_tet([&](TetId t) {
+    const CellData& c = cells_[t];
+    if (c.label > 0) {
+      const VertexId* q = tri_.vertices(t);
+      m.tetrahedra.push_back({use(q[0]), use(q[1]), use(q[2]), use(q[3])});
+      m.tetrahedron_subdomain.push_back(c.label);
+    }
+    if (!c.rmask) return;
+    for (int f = 0; f < 4; ++f) {
+      if (!(c.rmask >> f & 1) || !owns(t, f)) continue;
+      // Seen from its owner t: the right-hand normal points away from t.
+      const VertexId a = tri_.vertex(t, kFacet[f][0]), b = tri_.vertex(t, kFacet[f][1]),
+                     d = tri_.vertex(t, kFacet[f][2]);
+      m.triangles.push_back({use(a), use(d), use(b)});
+      m.triangle_patch.push_back(facet(t, f).patch);
+      m.triangle_sides.push_back(
+          {std::max(c.label, 0), std::max(cells_[tri_.neighbor(t, f)].label, 0)});
+    }
   });
-  for_each_facet([&](TetId t, int f, const FacetInfo& info) {
-    const int lt = std::max(cells_[t].label, 0);
-    const int ln = std::max(cells_[tri_.neighbor(t, f)].label, 0);
-    // Seen from its owner t: the right-hand normal points away from t.
-    const VertexId a = tri_.vertex(t, kFacet[f][0]), b = tri_.vertex(t, kFacet[f][1]),
-                   c = tri_.vertex(t, kFacet[f][2]);
-    m.triangles.push_back({use(a), use(c), use(b)});
-    m.triangle_patch.push_back(info.patch);
-    m.triangle_sides.push_back({lt, ln});
-  });
-  // Table order depends on the slots' history: sort the triangles.
-  std::vector<size_t> order(m.triangles.size());
+  // Curve edges, in order of their new vertex numbers.
+  for (const auto& [key, curve] : edges_) {
+    uint32_t a = use(VertexId(key >> 32)), b = use(VertexId(key));
+    if (b < a) std::swap(a, b);
+    m.edges.push_back({a, b});
+    m.edge_curve.push_back(curve);
+  }
+  std::vector<size_t> order(m.edges.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(),
-            [&](size_t x, size_t y) { return m.triangles[x] < m.triangles[y]; });
-  Mesh sorted = m;
+            [&](size_t x, size_t y) { return m.edges[x] < m.edges[y]; });
+  std::vector<std::array<uint32_t, 2>> edges(order.size());
+  std::vector<int32_t> curves(order.size());
   for (size_t i = 0; i < order.size(); ++i) {
-    sorted.triangles[i] = m.triangles[order[i]];
-    sorted.triangle_patch[i] = m.triangle_patch[order[i]];
-    sorted.triangle_sides[i] = m.triangle_sides[order[i]];
+    edges[i] = m.edges[order[i]];
+    curves[i] = m.edge_curve[order[i]];
   }
-  return sorted;
+  m.edges = std::move(edges);
+  m.edge_curve = std::move(curves);
+  return m;
 }
 
 triangulation::ValidityReport MeshComplex::validate() const {
