@@ -45,8 +45,8 @@
 #include <utility>
 
 #include "bench_optimize.hpp"
-#include "domain/shapes.hpp"
 #include "optimize/quality.hpp"
+#include "tessa/shapes.hpp"
 #include "tessa/tessa.hpp"
 
 namespace {
@@ -88,7 +88,7 @@ double quality_check(const tessa::Mesh& mesh) {
 // Tessa's built-in torus_sphere, after checking that it is the pair of
 // functions and the bounding sphere the CGAL side meshes.
 std::unique_ptr<tessa::Domain> torus_sphere_domain() {
-  const tessa::domain::Shape* shape = tessa::domain::find_shape("torus_sphere");
+  const tessa::Shape* shape = tessa::find_shape("torus_sphere");
   if (!shape || shape->functions.size() != 2 || !shape->sign_vectors.empty() ||
       shape->sphere.radius != tessa_bench::kTorusSphereBoundingRadius ||
       squared_norm(shape->sphere.center) != 0)
@@ -104,7 +104,7 @@ std::unique_ptr<tessa::Domain> torus_sphere_domain() {
             throw std::runtime_error("function " + std::to_string(f) +
                                      " of the built-in torus_sphere differs from the benchmark's");
       }
-  return tessa::domain::make_shape_domain(*shape, tessa_bench::kTorusSphereRelativeError);
+  return tessa::make_shape_domain(*shape, tessa_bench::kTorusSphereRelativeError);
 }
 
 std::unique_ptr<tessa::Domain> make_domain(Case c) {

@@ -15,9 +15,8 @@
 #include <utility>
 #include <vector>
 
-#include "domain/expression.hpp"
-#include "domain/shapes.hpp"
 #include "geometry/predicates.hpp"
+#include "tessa/shapes.hpp"
 #include "tessa/tessa.hpp"
 #include "triangulation/triangulation.hpp"
 
@@ -91,10 +90,10 @@ BuiltDomain build_domain(const DomainArgs& a) {
   BoundingSphere sphere{{0, 0, 0}, 2.0};
   if (!a.functions.empty()) {
     if (!a.shape.empty()) throw InputError("give either --shape or --function, not both");
-    for (const auto& e : a.functions) fs.push_back(domain::parse_expression(e));
+    for (const auto& e : a.functions) fs.push_back(parse_expression(e));
   } else {
     const std::string name = a.shape.empty() ? "sphere" : a.shape;
-    const domain::Shape* s = domain::find_shape(name);
+    const Shape* s = find_shape(name);
     if (!s) throw InputError("unknown shape '" + name + "' (see tessa mesh --list-shapes)");
     fs = s->functions;
     sphere = s->sphere;
@@ -312,7 +311,7 @@ struct MeshArgs {
 int run_mesh(const MeshArgs& a) {
   using namespace tessa;
   if (a.list_shapes) {
-    for (const auto& s : domain::builtin_shapes())
+    for (const auto& s : builtin_shapes())
       std::printf("%-14s %s\n", s.name.c_str(), s.description.c_str());
     return 0;
   }

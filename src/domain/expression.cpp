@@ -1,9 +1,10 @@
-// Implicit functions written as text, evaluated by muParser (domain layer).
+// Implicit functions written as text, evaluated by muParser (domain layer;
+// public API in tessa/shapes.hpp).
 // A parsed expression is shared, immutable state plus one muParser object per
 // thread that evaluates it: muParser compiles to bytecode on the first Eval()
 // and evaluates on an internal stack, so a parser must never be used by two
 // threads at once.
-#include "domain/expression.hpp"
+#include "tessa/shapes.hpp"
 
 #include <muParser.h>
 
@@ -19,7 +20,7 @@
 #include "domain/labeled_domain.hpp"
 #include "tessa/error.hpp"
 
-namespace tessa::domain {
+namespace tessa {
 
 namespace {
 
@@ -65,7 +66,7 @@ class Expression {
     try {
       return local()(p);
     } catch (const mu::Parser::exception_type& e) {
-      throw DomainError("expression '" + text_ + "' failed at " + format_point(p) + ": " +
+      throw DomainError("expression '" + text_ + "' failed at " + domain::format_point(p) + ": " +
                         e.GetMsg());
     }
   }
@@ -109,20 +110,20 @@ class Expression {
 
 }  // namespace
 
-ImplicitFunction parse_expression(const std::string& expr) {
+ImplicitFunction parse_expression(const std::string& text) {
   std::unique_ptr<Evaluator> first;
   try {
-    first = std::make_unique<Evaluator>(expr);
+    first = std::make_unique<Evaluator>(text);
     (*first)(Vec3{0, 0, 0});  // muParser reports most syntax errors only here
     if (first->results() != 1) {
-      throw InputError("bad expression '" + expr + "': " + std::to_string(first->results()) +
+      throw InputError("bad expression '" + text + "': " + std::to_string(first->results()) +
                        " comma-separated values, expected one");
     }
   } catch (const mu::Parser::exception_type& e) {
-    throw InputError("bad expression '" + expr + "': " + e.GetMsg());
+    throw InputError("bad expression '" + text + "': " + e.GetMsg());
   }
-  auto expression = std::make_shared<const Expression>(expr, std::move(first));
+  auto expression = std::make_shared<const Expression>(text, std::move(first));
   return [expression](const Vec3& p) { return (*expression)(p); };
 }
 
-}  // namespace tessa::domain
+}  // namespace tessa

@@ -1,12 +1,13 @@
-// Built-in implicit shapes (domain layer). All but the manual's two examples
-// are scaled to about the unit ball, so that one set of mesh sizes suits them
-// all; each bounding sphere leaves a margin around its shape.
-#include "domain/shapes.hpp"
+// Built-in implicit shapes (domain layer; public API in tessa/shapes.hpp). All
+// but the manual's two examples are scaled to about the unit ball, so that one
+// set of mesh sizes suits them all; each bounding sphere leaves a margin
+// around its shape.
+#include "tessa/shapes.hpp"
 
 #include <cmath>
 #include <utility>
 
-namespace tessa::domain {
+namespace tessa {
 
 namespace {
 
@@ -135,4 +136,4 @@ std::unique_ptr<Domain> make_shape_domain(const Shape& shape, double relative_er
   return make_multi_domain(shape.functions, shape.sphere, shape.sign_vectors, relative_error);
 }
 
-}  // namespace tessa::domain
+}  // namespace tessa

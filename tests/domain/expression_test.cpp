@@ -1,5 +1,5 @@
 // Text expressions: values, errors, and evaluation from several threads.
-#include "domain/expression.hpp"
+#include "tessa/shapes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "tessa/error.hpp"
 
-namespace tessa::domain {
+namespace tessa {
 namespace {
 
 TEST(Expression, Values) {
@@ -104,4 +104,4 @@ TEST(Expression, ManyExpressionsInOneThread) {
 }
 
 }  // namespace
-}  // namespace tessa::domain
+}  // namespace tessa

@@ -1,6 +1,7 @@
-// Built-in shapes: each fits inside its bounding sphere, has a non-empty
-// inside and initial points on its boundary.
-#include "domain/shapes.hpp"
+// Built-in shapes (tessa/shapes.hpp, implemented in the domain layer): each
+// fits inside its bounding sphere, has a non-empty inside and initial points
+// on its boundary.
+#include "tessa/shapes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,7 @@
 
 #include "domain/labeled_domain.hpp"
 
-namespace tessa::domain {
+namespace tessa {
 namespace {
 
 TEST(Shapes, NamesAreUniqueAndFound) {
@@ -42,7 +43,7 @@ TEST(Shapes, InsideTheirBoundingSphere) {
                                          std::sin(theta) * std::sin(phi), std::cos(theta)};
           for (std::size_t f = 0; f < s.functions.size(); ++f) {
             ASSERT_GT(s.functions[f](p), 0.0)
-                << s.name << " function " << f << " at " << format_point(p);
+                << s.name << " function " << f << " at " << domain::format_point(p);
           }
         }
       }
@@ -76,7 +77,7 @@ TEST(Shapes, NonEmptyWithInitialPoints) {
           }
         }
       }
-      EXPECT_TRUE(seen_lo && seen_hi) << s.name << " at " << format_point(p.point);
+      EXPECT_TRUE(seen_lo && seen_hi) << s.name << " at " << domain::format_point(p.point);
     }
     EXPECT_GE(*labels.rbegin(), 1);
   }
@@ -116,9 +117,9 @@ TEST(Shapes, KleinGradientMatchesFiniteDifferences) {
       grad[axis] = (k(p + dp) - k(p - dp)) / (2 * h);
     }
     const double expected = std::abs(k(p)) - 0.2 * norm(grad);
-    EXPECT_NEAR(shell(p), expected, 1e-5 * (1 + std::abs(expected))) << format_point(p);
+    EXPECT_NEAR(shell(p), expected, 1e-5 * (1 + std::abs(expected))) << domain::format_point(p);
   }
 }
 
 }  // namespace
-}  // namespace tessa::domain
+}  // namespace tessa

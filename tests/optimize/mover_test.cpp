@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "domain/shapes.hpp"
 #include "mesher/refiner.hpp"
 #include "optimize/mover.hpp"
 #include "optimize/quality.hpp"
+#include "tessa/shapes.hpp"
 #include "tessa/tessa.hpp"
 
 namespace tessa::optimize {
@@ -155,8 +155,7 @@ TEST(Mover, MoveThatWouldHideAVertexIsRefused) {
 // 1e-9 (of the region's volume: roundoff); moves inside one subdomain pass
 // none.
 TEST(Mover, VolumeExchangeCap) {
-  const auto ref =
-      refined(domain::make_shape_domain(*domain::find_shape("torus_sphere")), 0.3, 0.03, 0.6);
+  const auto ref = refined(make_shape_domain(*find_shape("torus_sphere")), 0.3, 0.03, 0.6);
   Mover m(*ref->refiner);
   size_t junction_tried = 0, junction_kept_uncapped = 0, inner_kept = 0;
   std::vector<triangulation::VertexId> around;

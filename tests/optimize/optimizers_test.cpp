@@ -26,8 +26,8 @@
 #include <utility>
 #include <vector>
 
-#include "domain/shapes.hpp"
 #include "optimize/quality.hpp"
+#include "tessa/shapes.hpp"
 #include "tessa/tessa.hpp"
 #include "triangulation/triangulation.hpp"
 
@@ -96,9 +96,9 @@ Case sphere_case(double s) {
 // the domain), and there the volume moves by more than the 1% these tests
 // allow as the smoothers even out the surface.
 Case torus_sphere_case() {
-  const domain::Shape* shape = domain::find_shape("torus_sphere");
+  const tessa::Shape* shape = find_shape("torus_sphere");
   Case c;
-  c.domain = domain::make_shape_domain(*shape);
+  c.domain = make_shape_domain(*shape);
   c.functions = shape->functions;
   c.criteria = criteria(0.25, 0.025, 0.5);
   return c;
@@ -958,7 +958,7 @@ TEST(OptimizerSliverBound, PerturberReachesItsDefaultBoundOnTorusSphere) {
 // passes that try harder instead of stopping (here it stopped at 13.1
 // degrees after two passes).
 TEST(OptimizerSliverBound, PerturberTriesHarderWhenItsCheapPassesKeepNothing) {
-  const auto domain = domain::make_shape_domain(*domain::find_shape("ellipsoid"));
+  const auto domain = make_shape_domain(*find_shape("ellipsoid"));
   const Mesh m = make_mesh(*domain, criteria(0.07, 0.007, 0.14), MeshOptions{});
   ASSERT_EQ(m.optimization.size(), 3u);
   const OptimizerReport& p = m.optimization[1];
