@@ -23,6 +23,9 @@ endfunction()
 tessa_bench(bench_triangulation)
 cgal_bench(bench_cgal_triangulation)
 tessa_bench(bench_predicates)
+# The triangulation demo (was `tessa demo`): random points in the unit cube,
+# counts, timing, validity and the predicates' exact-stage counts.
+tessa_bench(bench_demo)
 
 # Implicit-domain meshing (the manual's "Implicit Function" table): Tessa's
 # make_mesh and CGAL Mesh_3 on the same function and criteria

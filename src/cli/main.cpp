@@ -1,6 +1,6 @@
 // The `tessa` command: `tessa mesh` meshes a built-in shape or implicit
 // functions given as expressions and writes the mesh; `tessa optimize` runs
-// the optimizers on a .mesh file; `tessa demo` runs the triangulation demo.
+// the optimizers on a .mesh file.
 // Errors print one line and exit non-zero.
 #include <unistd.h>
 
@@ -9,43 +9,15 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "geometry/predicates.hpp"
 #include "tessa/shapes.hpp"
 #include "tessa/tessa.hpp"
-#include "triangulation/triangulation.hpp"
 
 namespace {
-
-int demo(size_t n, uint64_t seed) {
-  using tessa::triangulation::Triangulation;
-  std::mt19937_64 rng(seed);
-  std::vector<tessa::Vec3> pts(n);
-  const double scale = 1.0 / double(std::mt19937_64::max());
-  for (auto& p : pts) p = {double(rng()) * scale, double(rng()) * scale, double(rng()) * scale};
-  Triangulation tri;
-  const auto t0 = std::chrono::steady_clock::now();
-  tri.insert_bulk(pts);
-  const auto t1 = std::chrono::steady_clock::now();
-  const auto report = tri.validate();
-  const auto t2 = std::chrono::steady_clock::now();
-  const double secs = std::chrono::duration<double>(t1 - t0).count();
-  const auto& st = tessa::geometry::predicate_stats();
-  std::printf("points %zu  vertices %zu  finite tetrahedra %zu\n", n, tri.number_of_vertices(),
-              tri.number_of_finite_tets());
-  std::printf("insertion %.3f s (%.0f points/s)  validation %.3f s: %s\n", secs, double(n) / secs,
-              std::chrono::duration<double>(t2 - t1).count(),
-              report.ok ? "valid" : report.message.c_str());
-  std::printf("insphere: %llu filtered, %llu exact; orient3d: %llu filtered, %llu exact\n",
-              (unsigned long long)st.insphere_filter, (unsigned long long)st.insphere_exact,
-              (unsigned long long)st.orient3d_filter, (unsigned long long)st.orient3d_exact);
-  return report.ok ? 0 : 1;
-}
 
 // The domain, as `tessa mesh` and `tessa optimize` take it: a built-in shape
 // or expressions (several: sign vectors), in a bounding sphere.
@@ -481,13 +453,6 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   optimize->add_flag("--stats", oa.stats, "print a JSON quality report on stdout");
 
-  size_t demo_points = 100000;
-  uint64_t demo_seed = 1;
-  CLI::App* demo_cmd = app.add_subcommand(
-      "demo", "triangulate random points in the unit cube; print counts, timing and validity");
-  demo_cmd->add_option("--points", demo_points, "number of points")->capture_default_str();
-  demo_cmd->add_option("--seed", demo_seed, "random seed")->capture_default_str();
-
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -498,7 +463,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*demo_cmd) return demo(demo_points, demo_seed);
     if (*optimize) return run_optimize(oa);
     return run_mesh(a);
   } catch (const std::exception& e) {
