@@ -16,7 +16,8 @@ target_include_directories(tessa
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${MUPARSER_INCLUDE_DIR})
 target_link_libraries(tessa PRIVATE ${MUPARSER_LIBRARY})
-# Tests and benchmarks reach private headers through this interface target.
+# Tests and benchmarks reach private headers through this interface target;
+# the command (src/cli) links `tessa` and sees include/ only.
 add_library(tessa_internal INTERFACE)
 target_include_directories(tessa_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessa_internal INTERFACE tessa)

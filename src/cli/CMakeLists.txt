@@ -1,3 +1,6 @@
+# The tessa command is a client of the library like any other: it links the
+# `tessa` target, whose public include directory is include/ only, so that an
+# #include of a private header (domain/..., mesher/...) does not compile here.
 add_executable(tessa_cli main.cpp)
 set_target_properties(tessa_cli PROPERTIES OUTPUT_NAME tessa RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(tessa_cli PRIVATE tessa_internal)
+target_link_libraries(tessa_cli PRIVATE tessa)
