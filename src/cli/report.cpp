@@ -1,0 +1,70 @@
+// What the commands print (CLI layer). Reports go to stdout, so that they can
+// be piped; warnings, notes and the progress line go to stderr.
+#include "report.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "tessa/io.hpp"
+#include "tessa/shapes.hpp"
+
+namespace tessa::cli {
+
+void print_shape_list() {
+  for (const Shape& s : builtin_shapes())
+    std::printf("%-14s %s\n", s.name.c_str(), s.description.c_str());
+}
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::fprintf(stderr, "tessa: warning: %s\n", w.c_str());
+}
+
+ProgressCallback terminal_progress() {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [](const char* stage, size_t vertices, double) {
+    std::fprintf(stderr, "\r%s: %zu vertices", stage, vertices);
+    return true;
+  };
+}
+
+void clear_terminal_progress() {
+  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\r\033[K");
+}
+
+void print_stopped_early(const Mesh& mesh) {
+  if (mesh.stop_reason != StopReason::done)
+    std::fprintf(stderr, "tessa: stopped early: %s (the mesh does not meet every criterion)\n",
+                 to_string(mesh.stop_reason));
+}
+
+void print_optimizer_reports(const Mesh& mesh) {
+  for (const OptimizerReport& r : mesh.optimization) {
+    const bool smoother = r.name == "odt" || r.name == "lloyd";
+    const std::string iterations = smoother ? std::to_string(r.iterations) + " iterations, " : "";
+    std::fprintf(stderr,
+                 "tessa: %s: stopped: %s (%.2f s, %s%zu moves, min dihedral %.1f -> %.1f deg)\n",
+                 r.name.c_str(), to_string(r.stop), r.seconds, iterations.c_str(), r.moves,
+                 r.min_dihedral_before, r.min_dihedral_after);
+  }
+}
+
+void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool refined) {
+  if (stats) {
+    std::printf("%s\n", stats_json(mesh).c_str());
+    return;
+  }
+  const QualityReport q = quality(mesh);
+  std::printf("wrote %s: %zu vertices, %zu tetrahedra, %zu surface triangles\n", output.c_str(),
+              q.vertices, q.tetrahedra, q.surface_triangles);
+  std::printf("dihedral angles %.2f .. %.2f degrees, radius-edge ratio max %.3f mean %.3f\n",
+              q.dihedral_min, q.dihedral_max, q.radius_edge_max, q.radius_edge_mean);
+  if (refined) {
+    std::printf("refinement %.3f s, optimization %.3f s, total %.3f s (%s)\n", mesh.times.refine,
+                mesh.times.optimize, mesh.times.total, to_string(mesh.stop_reason));
+  } else {
+    std::printf("optimization %.3f s, total %.3f s\n", mesh.times.optimize, mesh.times.total);
+  }
+}
+
+}  // namespace tessa::cli
