@@ -17,5 +17,12 @@ foreach(layer geometry triangulation domain mesher optimize io)
   endif()
 endforeach()
 
+# What the tessa command (and the Python module) builds on, through the public
+# headers only: linked, like the command, to `tessa` and not `tessa_internal`.
+file(GLOB TESTS_cli CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(test_cli ${TESTS_cli})
+target_link_libraries(test_cli PRIVATE tessa GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_cli TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
+
 # The tessa command end to end (Debian's python3: the one with the packages).
 add_test(NAME cli_end_to_end COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:tessa_cli>)
