@@ -1,5 +1,6 @@
-// What the commands print (CLI layer). Reports go to stdout, so that they can
-// be piped; warnings, notes and the progress line go to stderr.
+// What the commands print (CLI layer). The summary, the JSON report and the
+// shape list go to stdout, so that they can be piped; warnings, notes, the
+// optimizer lines and the progress line go to stderr.
 #include "report.hpp"
 
 #include <unistd.h>
