@@ -1,6 +1,7 @@
-// Built-in shapes: each fits inside its bounding sphere, has a non-empty
-// inside and initial points on its boundary.
-#include "domain/shapes.hpp"
+// Built-in shapes (tessa/shapes.hpp, implemented in the domain layer): each
+// fits inside its bounding sphere, has a non-empty inside and initial points
+// on its boundary.
+#include "tessa/shapes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@
 #include "domain/labeled_domain.hpp"
 #include "util/format.hpp"
 
-namespace tessa::domain {
+namespace tessa {
 namespace {
 
 TEST(Shapes, NamesAreUniqueAndFound) {
@@ -122,4 +123,4 @@ TEST(Shapes, KleinGradientMatchesFiniteDifferences) {
 }
 
 }  // namespace
-}  // namespace tessa::domain
+}  // namespace tessa

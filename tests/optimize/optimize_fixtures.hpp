@@ -27,8 +27,8 @@
 #include <utility>
 #include <vector>
 
-#include "domain/shapes.hpp"
 #include "optimize/quality.hpp"
+#include "tessa/shapes.hpp"
 #include "tessa/tessa.hpp"
 #include "triangulation/triangulation.hpp"
 
@@ -96,9 +96,9 @@ inline Case sphere_case(double s) {
 // the domain), and there the volume moves by more than the 1% these tests
 // allow as the smoothers even out the surface.
 inline Case torus_sphere_case() {
-  const domain::Shape* shape = domain::find_shape("torus_sphere");
+  const tessa::Shape* shape = find_shape("torus_sphere");
   Case c;
-  c.domain = domain::make_shape_domain(*shape);
+  c.domain = make_shape_domain(*shape);
   c.functions = shape->functions;
   c.criteria = criteria(0.25, 0.025, 0.5);
   return c;

@@ -88,7 +88,7 @@ TEST(OptimizerSliverBound, PerturberReachesItsDefaultBoundOnTorusSphere) {
 // passes that try harder instead of stopping (here it stopped at 13.1
 // degrees after two passes).
 TEST(OptimizerSliverBound, PerturberTriesHarderWhenItsCheapPassesKeepNothing) {
-  const auto domain = domain::make_shape_domain(*domain::find_shape("ellipsoid"));
+  const auto domain = make_shape_domain(*find_shape("ellipsoid"));
   const Mesh m = make_mesh(*domain, criteria(0.07, 0.007, 0.14), MeshOptions{});
   ASSERT_EQ(m.optimization.size(), 3u);
   const OptimizerReport& p = m.optimization[1];
