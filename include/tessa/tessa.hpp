@@ -8,6 +8,7 @@
 #include "tessa/io.hpp"
 #include "tessa/mesh.hpp"
 #include "tessa/options.hpp"
+#include "tessa/shapes.hpp"
 #include "tessa/vec3.hpp"
 
 namespace tessa {
@@ -59,9 +60,12 @@ void optimize_mesh(Mesh& mesh, const Domain& domain, const OptimizeOptions& opti
 // parameter out of its range, and return warnings (facet angle over 30
 // degrees, radius-edge ratio under 2: termination is no longer guaranteed;
 // no criterion at all).
+// check_optimize_options: the parameters of the optimizers that `options`
+// enables, as optimize_mesh checks them.
 std::vector<std::string> check_criteria(const MeshCriteria& criteria);
 std::vector<std::string> check_run(const Domain& domain, const MeshCriteria& criteria,
                                    const MeshOptions& options);
+void check_optimize_options(const OptimizeOptions& options);
 
 // Criteria of the manual's examples scaled to the domain, for a caller that
 // gives no size: facet angle 30 degrees, facet size and cell size R / 20,

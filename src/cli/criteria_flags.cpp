@@ -6,6 +6,7 @@
 
 #include "flag_names.hpp"
 #include "tessa/error.hpp"
+#include "tessa/tessa.hpp"
 
 namespace tessa::cli {
 
@@ -14,10 +15,11 @@ void add_criteria_options(CLI::App& cmd, CriteriaArgs& a) {
                  "lower bound on surface triangle angles, "
                  "degrees (0: off)")
       ->capture_default_str();
-  cmd.add_option(flag_name("facet_size"), a.facet_size,
-                 "upper bound on surface Delaunay ball radii");
-  cmd.add_option(flag_name("facet_distance"), a.facet_distance,
-                 "upper bound on the distance from triangles to the surface");
+  a.facet_size_flag = cmd.add_option(flag_name("facet_size"), a.facet_size,
+                                     "upper bound on surface Delaunay ball radii");
+  a.facet_distance_flag =
+      cmd.add_option(flag_name("facet_distance"), a.facet_distance,
+                     "upper bound on the distance from triangles to the surface");
   cmd.add_option(flag_name("facet_topology"), a.facet_topology,
                  "surface | same-patch: where surface triangle vertices must lie")
       ->capture_default_str();
@@ -25,22 +27,31 @@ void add_criteria_options(CLI::App& cmd, CriteriaArgs& a) {
   cmd.add_option(flag_name("cell_radius_edge_ratio"), a.cell_radius_edge_ratio,
                  "upper bound on circumradius / shortest edge (0: off)")
       ->capture_default_str();
-  cmd.add_option(flag_name("cell_size"), a.cell_size, "upper bound on tetrahedron circumradii");
+  a.cell_size_flag =
+      cmd.add_option(flag_name("cell_size"), a.cell_size, "upper bound on tetrahedron circumradii");
   cmd.add_option(flag_name("cell_min_size"), a.cell_min_size, "never refine smaller cells");
-  cmd.add_option(flag_name("edge_size"), a.edge_size, "protecting-ball spacing on sharp features");
+  a.edge_size_flag = cmd.add_option(flag_name("edge_size"), a.edge_size,
+                                    "protecting-ball spacing on sharp features");
 }
 
-MeshCriteria mesh_criteria(const CriteriaArgs& a, const BoundingSphere& sphere) {
+MeshCriteria mesh_criteria(const CriteriaArgs& a, const Domain& domain) {
   MeshCriteria c;
-  // No size at all would give a mesh as coarse as the initial points: default
-  // to sizes relative to the bounding sphere.
-  const bool sized = a.facet_size != 0 || a.cell_size != 0 || a.facet_distance != 0;
-  const double facet_size = sized ? a.facet_size : sphere.radius / 20;
-  const double cell_size = sized ? a.cell_size : sphere.radius / 20;
-  const double facet_distance = sized ? a.facet_distance : sphere.radius / 200;
+  // No size at all would give a mesh as coarse as the initial points: the
+  // library's default sizes, relative to the domain's bounding box.
+  auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
+  const bool sized =
+      given(a.facet_size_flag) || given(a.cell_size_flag) || given(a.facet_distance_flag);
+  if (sized) {
+    if (given(a.facet_size_flag)) c.facet.size = a.facet_size;
+    if (given(a.facet_distance_flag)) c.facet.distance = a.facet_distance;
+    if (given(a.cell_size_flag)) c.cell.size = a.cell_size;
+  } else {
+    const MeshCriteria defaults = default_criteria(domain);
+    c.facet.size = defaults.facet.size;
+    c.facet.distance = defaults.facet.distance;
+    c.cell.size = defaults.cell.size;
+  }
   c.facet.angle = a.facet_angle;
-  if (facet_size != 0) c.facet.size = facet_size;
-  if (facet_distance != 0) c.facet.distance = facet_distance;
   c.facet.min_size = a.facet_min_size;
   if (a.facet_topology == "same-patch")
     c.facet.topology = FacetTopology::vertices_on_same_surface_patch;
@@ -48,9 +59,8 @@ MeshCriteria mesh_criteria(const CriteriaArgs& a, const BoundingSphere& sphere) 
     throw InputError(flag_name("facet_topology") + " must be 'surface' or 'same-patch', not '" +
                      a.facet_topology + "'");
   c.cell.radius_edge_ratio = a.cell_radius_edge_ratio;
-  if (cell_size != 0) c.cell.size = cell_size;
   c.cell.min_size = a.cell_min_size;
-  if (a.edge_size != 0) c.edge.size = a.edge_size;
+  if (given(a.edge_size_flag)) c.edge.size = a.edge_size;
   return c;
 }
 

@@ -10,24 +10,29 @@
 
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace tessa::cli {
 
-// The flags' values, as parsed (0: not given, for the sizes).
+// The flags' values, as parsed; a size, distance or edge size counts when
+// its flag was given (any value: the library judges it).
 struct CriteriaArgs {
   double facet_angle = 30, facet_size = 0, facet_distance = 0, facet_min_size = 0;
   std::string facet_topology = "surface";
   double cell_radius_edge_ratio = 2, cell_size = 0, cell_min_size = 0, edge_size = 0;
+  const CLI::Option *facet_size_flag = nullptr, *facet_distance_flag = nullptr,
+                    *cell_size_flag = nullptr, *edge_size_flag = nullptr;
 };
 
 // Adds the criteria flags, bound to `a`, to the command.
 void add_criteria_options(CLI::App& cmd, CriteriaArgs& a);
 
 // The criteria the flags ask for. Without any facet size, facet distance or
-// cell size, the facet and cell sizes default to the bounding radius / 20 and
-// the facet distance to radius / 200. Throws InputError for an unknown
-// --facet-topology; the values themselves are check_criteria's to judge.
-MeshCriteria mesh_criteria(const CriteriaArgs& a, const BoundingSphere& sphere);
+// cell size, the sizes and the distance are the library's defaults for the
+// domain (default_criteria: the bounding radius / 20 and / 200). Throws
+// InputError for an unknown --facet-topology; the values themselves are the
+// library's to judge (check_run).
+MeshCriteria mesh_criteria(const CriteriaArgs& a, const Domain& domain);
 
 }  // namespace tessa::cli

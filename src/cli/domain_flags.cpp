@@ -21,8 +21,9 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a) {
   cmd.add_option("--sign-vector", a.sign_vectors,
                  "with several functions: a subdomain's sign vector, e.g. +-; repeatable")
       ->group(group);
-  cmd.add_option("--bounding-radius", a.radius, "radius of the bounding sphere (default 2)")
-      ->group(group);
+  a.radius_flag =
+      cmd.add_option("--bounding-radius", a.radius, "radius of the bounding sphere (default 2)")
+          ->group(group);
   cmd.add_option("--center", a.center, "centre of the bounding sphere: x y z")
       ->expected(3)
       ->group(group);
@@ -47,7 +48,7 @@ BuiltDomain build_domain(const DomainArgs& a) {
     sphere = s->sphere;
     if (signs.empty()) signs = s->sign_vectors;
   }
-  if (a.radius > 0) sphere.radius = a.radius;
+  if (a.radius_flag && a.radius_flag->count() > 0) sphere.radius = a.radius;
   if (!a.center.empty()) {
     if (a.center.size() != 3) throw InputError("--center takes three numbers: x y z");
     sphere.center = {a.center[0], a.center[1], a.center[2]};

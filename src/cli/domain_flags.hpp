@@ -11,7 +11,8 @@
 
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace tessa::cli {
 
@@ -21,6 +22,7 @@ struct DomainArgs {
   std::vector<std::string> functions, sign_vectors;
   double radius = 0, relative_error = 1e-3;
   std::vector<double> center;
+  const CLI::Option* radius_flag = nullptr;  // given: the radius replaces the shape's
 };
 
 // Adds the domain flags, bound to `a`, to the command (group "Domain").

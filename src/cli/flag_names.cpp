@@ -45,13 +45,22 @@ constexpr FlagName kFlagNames[] = {
     {"exude.sliver_bound", "--exude-sliver-bound"},
 };
 
+const FlagName* find(std::string_view name) {
+  for (const FlagName& row : kFlagNames)
+    if (row.name == name) return &row;
+  return nullptr;
+}
+
 }  // namespace
 
 std::string flag_name(std::string_view name) {
-  for (const FlagName& row : kFlagNames) {
-    if (row.name == name) return std::string(row.flag);
-  }
+  if (const FlagName* row = find(name)) return std::string(row->flag);
   throw InternalError("no flag sets the parameter '" + std::string(name) + "'");
+}
+
+std::string flag_or_field(std::string_view name) {
+  const FlagName* row = find(name);
+  return std::string(row ? row->flag : name);
 }
 
 }  // namespace tessa::cli

@@ -19,4 +19,8 @@ namespace tessa::cli {
 // that has no flag (a bug of the command).
 std::string flag_name(std::string_view name);
 
+// A library error's field in the command's words: the flag, or the field
+// itself when no flag sets it.
+std::string flag_or_field(std::string_view name);
+
 }  // namespace tessa::cli

@@ -9,6 +9,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "flag_names.hpp"
+#include "tessa/error.hpp"
 
 int main(int argc, char** argv) {
   using namespace tessa::cli;
@@ -30,6 +32,13 @@ int main(int argc, char** argv) {
       if (*c.command) return c.run();
     }
     return 2;  // not reached: require_subcommand(1) makes the parse fail
+  } catch (const tessa::CriteriaError& e) {
+    // The library names the parameter its way; the user typed a flag.
+    if (e.field().empty())
+      std::fprintf(stderr, "tessa: %s\n", e.what());
+    else
+      std::fprintf(stderr, "tessa: %s %s\n", flag_or_field(e.field()).c_str(), e.problem().c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tessa: %s\n", e.what());
     return 1;

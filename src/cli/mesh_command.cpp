@@ -48,15 +48,15 @@ int run_mesh(const MeshArgs& a) {
   MeshOptions o;
   o.optimize = optimize_options(a.optimizers);  // before any work: a bad switch fails at once
   const BuiltDomain dom = build_domain(a.domain);
-  const MeshCriteria c = mesh_criteria(a.criteria, dom.sphere);
-  print_warnings(check_criteria(c));
-
+  const MeshCriteria c = mesh_criteria(a.criteria, *dom.domain);
   o.seed = a.seed;
   o.max_vertices = a.max_vertices;
   o.time_limit = a.time_limit;
   o.validate = a.validate;
   o.manifold = manifold_option(a.manifold);
   o.progress = terminal_progress();
+  // Everything the library would refuse, refused before the work starts.
+  print_warnings(check_run(*dom.domain, c, o));
 
   Mesh mesh = make_mesh(*dom.domain, c, o);
   clear_terminal_progress();
@@ -105,7 +105,9 @@ Subcommand add_mesh_command(CLI::App& app) {
   mesh->add_option("-o,--output", a->output, "output file; format from the extension")
       ->capture_default_str();
   mesh->add_flag("--stats", a->stats, "print a JSON quality report on stdout");
-  mesh->add_flag("--validate", a->validate, "debug: check the triangulation after refinement");
+  mesh->add_flag(
+      "--validate", a->validate,
+      "debug: check the mesh complex against the domain after refinement and optimization");
   return {mesh, [a] { return run_mesh(*a); }};
 }
 

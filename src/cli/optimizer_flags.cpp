@@ -1,16 +1,16 @@
 // The optimizer flags and the options they make (CLI layer). The parameter
-// flags' names come from the table in flag_names.cpp; the value-range checks
-// here are the command's until the library makes them.
+// flags' names come from the table in flag_names.cpp; the command checks its
+// switches (contradictions, a parameter of an optimizer that does not run),
+// the library the values.
 #include "optimizer_flags.hpp"
 
 #include <CLI/CLI.hpp>
-#include <cmath>
-#include <cstdio>
 #include <string>
 #include <utility>
 
 #include "flag_names.hpp"
 #include "tessa/error.hpp"
+#include "tessa/tessa.hpp"
 
 namespace tessa::cli {
 
@@ -57,38 +57,6 @@ void add_sliver_options(CLI::App& cmd, OptimizerArgs& a, const char* name, const
   cmd.add_flag("--no-" + n, off, "do not run the " + t)->group(kOptimizerGroup);
   param("time_limit", time_limit, "stop the " + t + " after this many seconds (0: no limit)");
   param("sliver_bound", sliver_bound, bound_help);
-}
-
-std::string number_text(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
-void check_seconds(const std::string& option, double s) {
-  if (!(s >= 0) || !std::isfinite(s))
-    throw InputError(option + " must be a number of seconds >= 0, not " + number_text(s));
-}
-
-void check_sliver_bound(const std::string& option, double degrees) {
-  if (!(degrees >= 0 && degrees < 90))
-    throw InputError(option + " must be in [0, 90) degrees, not " + number_text(degrees));
-}
-
-void check_smoother(const std::string& name, const SmootherOptions& o) {
-  check_seconds(flag_name(name + ".time_limit"), o.time_limit);
-  if (o.max_iteration_number < 0) {
-    throw InputError(flag_name(name + ".max_iteration_number") + " must be >= 0, not " +
-                     std::to_string(o.max_iteration_number));
-  }
-  if (!(o.convergence > 0 && o.convergence < 1)) {
-    throw InputError(flag_name(name + ".convergence") + " must be in (0, 1), not " +
-                     number_text(o.convergence));
-  }
-  if (!(o.freeze_bound >= 0 && o.freeze_bound < 1)) {
-    throw InputError(flag_name(name + ".freeze_bound") + " must be in [0, 1), not " +
-                     number_text(o.freeze_bound));
-  }
 }
 
 }  // namespace
@@ -143,12 +111,9 @@ OptimizeOptions optimize_options(const OptimizerArgs& a) {
     throw InputError(opt + " has no effect: " + (a.none ? "--no-optimize" : "--no-" + name) +
                      " turns the " + (name == "perturb" ? "perturber" : "exuder") + " off");
   }
-  check_smoother("odt", o.odt);
-  check_smoother("lloyd", o.lloyd);
-  check_seconds(flag_name("perturb.time_limit"), o.perturb.time_limit);
-  check_sliver_bound(flag_name("perturb.sliver_bound"), o.perturb.sliver_bound);
-  check_seconds(flag_name("exude.time_limit"), o.exude.time_limit);
-  check_sliver_bound(flag_name("exude.sliver_bound"), o.exude.sliver_bound);
+  // The values: the library's checks (CriteriaError naming the field, which
+  // main() puts in flag words).
+  check_optimize_options(o);
   return o;
 }
 

@@ -55,7 +55,7 @@ std::vector<std::string> check_criteria(const MeshCriteria& c) {
   non_negative(c.cell.min_size, "cell_min_size");
   non_negative(c.edge.min_size, "edge_min_size");
   if (c.facet.angle >= 60)
-    fail("facet_angle", "below 60 degrees (no triangle has all its angles above 60)",
+    fail("facet_angle", "below 60 degrees (a triangle's smallest angle is at most 60)",
          util::format_number(c.facet.angle));
   if (c.facet.angle > 30)
     warnings.push_back("facet_angle " + util::format_number(c.facet.angle) +
@@ -129,6 +129,10 @@ std::vector<std::string> check_run(const Domain& domain, const MeshCriteria& cri
   pipeline::check_criteria_for(criteria, domain);
   pipeline::check_options(options);
   return warnings;
+}
+
+void check_optimize_options(const OptimizeOptions& options) {
+  pipeline::check_optimize(options);
 }
 
 MeshCriteria default_criteria(const Domain& domain) {

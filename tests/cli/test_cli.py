@@ -255,6 +255,25 @@ def test_bad_input(tmp):
         check(needle in p.stderr, "%s: message lacks %r: %r" % (" ".join(args), needle, p.stderr))
 
 
+def test_bad_input_corpus(tmp):
+    # Every case of bad_input.tsv prints exactly its expected line, exits with
+    # status 1 and writes nothing.
+    out = os.path.join(tmp, "corpus_out.mesh")
+    with open(os.path.join(HERE, "bad_input.tsv")) as f:
+        cases = [l.rstrip("\n").split("\t") for l in f if l.strip() and not l.startswith("#")]
+    check(len(cases) >= 30, "bad_input.tsv: only %d cases" % len(cases))
+    for case in cases:
+        if len(case) != 2:
+            failures.append("bad_input.tsv: malformed line %r" % case)
+            continue
+        args = case[0].split() + ["-o", out]
+        p = run(args, ok=False)
+        lines = [l for l in p.stderr.splitlines() if l.strip() and "warning" not in l]
+        check(p.returncode == 1, "%s: exit %d, want 1" % (case[0], p.returncode))
+        check(lines == [case[1]], "%s: printed %r, want %r" % (case[0], lines, case[1]))
+        check(not os.path.exists(out), "%s: wrote the output" % case[0])
+
+
 def test_help():
     # --help is there for a new user.
     p = run(["mesh", "--help"])
@@ -353,6 +372,7 @@ with tempfile.TemporaryDirectory() as tmp:
     test_bound(tmp)
     test_no_optimize(tmp)
     test_bad_input(tmp)
+    test_bad_input_corpus(tmp)
     test_help()
     for test in NEEDS_OPTIMIZERS:
         test(tmp)
