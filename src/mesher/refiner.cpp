@@ -112,10 +112,10 @@ void Refiner::refine_cell(TetId t, RefinementStats& stats) {
   // A cell whose encroached facets cannot be refined (their refinement point
   // duplicates a vertex, or they are below facet_min_size) would be refused
   // forever: after a few refusals at the same version it is inserted anyway.
-  if (refusals_.size() <= t) refusals_.resize(tri_.tet_capacity(), 0);
-  uint32_t& refusals = refusals_[t];
-  if (refusals >> 8 != c_.version(t)) refusals = c_.version(t) << 8;
-  const bool force = (refusals & 0xff) >= 3;
+  if (refusals_.size() <= t) refusals_.resize(tri_.tet_capacity());
+  Refusals& refusals = refusals_[t];
+  if (refusals.version != c_.version(t)) refusals = {c_.version(t), 0};
+  const bool force = refusals.count >= 3;
   delta_.clear();
   const auto r = c_.insert(z, 0.0, 3, sub, t, &delta_, force ? nullptr : &accept);
   switch (r.status) {
@@ -127,7 +127,7 @@ void Refiner::refine_cell(TetId t, RefinementStats& stats) {
       queue(delta_);
       break;
     case InsertStatus::rejected: {
-      ++refusals_[t];
+      ++refusals_[t].count;
       ++stats.encroachment_refusals;
       double priority;
       if (cell_is_bad(t, priority)) cell_queue_.push({priority, t, c_.version(t), false});

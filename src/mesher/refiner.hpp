@@ -47,9 +47,13 @@ class Refiner {
   CellTest cell_test_;
   BucketQueue facet_queue_, cell_queue_;
   ComplexDelta delta_;
-  // Per tetrahedron (version << 8 | count) of refused insertions of its
-  // centre: a cell refused three times at one version is inserted anyway.
-  std::vector<uint32_t> refusals_;
+  // Per tetrahedron, the refused insertions of its centre at one version of
+  // the slot: a cell refused three times at one version is inserted anyway.
+  struct Refusals {
+    uint32_t version = 0;
+    uint32_t count = 0;
+  };
+  std::vector<Refusals> refusals_;
   std::chrono::steady_clock::time_point start_;
   size_t insertions_ = 0;
 };
