@@ -4,7 +4,7 @@ find_library(GMPXX_LIBRARY gmpxx REQUIRED)
 include(GoogleTest)
 
 # One test executable per layer folder, mirroring src/.
-foreach(layer geometry triangulation domain mesher optimize io)
+foreach(layer geometry triangulation domain mesher optimize pipeline io)
   file(GLOB TESTS_${layer} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(TESTS_${layer})
     add_executable(test_${layer} ${TESTS_${layer}})

@@ -22,25 +22,56 @@ Refiner::Refiner(MeshComplex& complex, const MeshCriteria& criteria, const MeshO
       cell_test_(criteria.cell),
       start_(std::chrono::steady_clock::now()) {}
 
-bool Refiner::facet_is_bad(TetId t, int f, const FacetInfo& info, double& priority) const {
+namespace {
+
+// The criteria's verdict on facet f of t (in the complex) and on cell t (in
+// the domain), from what the complex holds.
+bool facet_fails(const MeshComplex& c, const FacetTest& test, TetId t, int f, const FacetInfo& info,
+                 double& priority) {
+  const Triangulation& tri = c.triangulation();
   Vec3 p[3];
   double w[3];
   int dim[3], index[3];
   for (int i = 0; i < 3; ++i) {
-    const VertexId v = tri_.vertex(t, kFacet[f][i]);
-    p[i] = tri_.point(v);
-    w[i] = tri_.weight(v);
-    dim[i] = c_.vertex_dimension(v);
-    index[i] = c_.vertex_index(v);
+    const VertexId v = tri.vertex(t, kFacet[f][i]);
+    p[i] = tri.point(v);
+    w[i] = tri.weight(v);
+    dim[i] = c.vertex_dimension(v);
+    index[i] = c.vertex_index(v);
   }
-  return facet_test_.is_bad(p, w, dim, index, info.center, info.patch, priority);
+  return test.is_bad(p, w, dim, index, info.center, info.patch, priority);
+}
+
+bool cell_fails(const MeshComplex& c, const CellTest& test, TetId t, double& priority) {
+  const Triangulation& tri = c.triangulation();
+  Vec3 p[4];
+  for (int i = 0; i < 4; ++i) p[i] = tri.point(tri.vertex(t, i));
+  return test.is_bad(p, tri.weight(tri.vertex(t, 0)), c.label_point(t), c.label(t), priority);
+}
+
+}  // namespace
+
+BadElements count_bad_elements(const MeshComplex& complex, const MeshCriteria& criteria) {
+  const FacetTest facet_test(criteria.facet, complex.domain().error_bound());
+  const CellTest cell_test(criteria.cell);
+  const Triangulation& tri = complex.triangulation();
+  BadElements bad;
+  double priority;
+  tri.for_each_tet([&](TetId t) {
+    if (complex.label(t) > 0 && cell_fails(complex, cell_test, t, priority)) ++bad.cells;
+  });
+  complex.for_each_facet([&](TetId t, int f, const FacetInfo& info) {
+    if (facet_fails(complex, facet_test, t, f, info, priority)) ++bad.facets;
+  });
+  return bad;
+}
+
+bool Refiner::facet_is_bad(TetId t, int f, const FacetInfo& info, double& priority) const {
+  return facet_fails(c_, facet_test_, t, f, info, priority);
 }
 
 bool Refiner::cell_is_bad(TetId t, double& priority) const {
-  Vec3 p[4];
-  for (int i = 0; i < 4; ++i) p[i] = tri_.point(tri_.vertex(t, i));
-  return cell_test_.is_bad(p, tri_.weight(tri_.vertex(t, 0)), c_.label_point(t), c_.label(t),
-                           priority);
+  return cell_fails(c_, cell_test_, t, priority);
 }
 
 // Every bad element of the complex, in slot order: cells first, then facets

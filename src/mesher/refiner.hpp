@@ -21,6 +21,15 @@
 
 namespace tessa::mesher {
 
+// The elements of a complex that fail the criteria: what refinement would
+// start from. Zero on a complex that refinement finished, but for elements
+// whose refinement point could not be inserted (RefinementStats counts
+// those). For tests and checks of a finished mesh.
+struct BadElements {
+  size_t facets = 0, cells = 0;
+};
+BadElements count_bad_elements(const MeshComplex& complex, const MeshCriteria& criteria);
+
 class Refiner {
  public:
   // The complex must be initialized (three-dimensional, labelled).
