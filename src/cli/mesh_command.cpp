@@ -62,6 +62,7 @@ int run_mesh(const MeshArgs& a) {
   clear_terminal_progress();
   write_mesh(a.output, mesh);
   print_stopped_early(mesh);
+  print_refinement_losses(mesh);
   print_optimizer_reports(mesh);
   print_summary(mesh, a.output, a.stats, /*refined=*/true);
   return 0;

@@ -39,6 +39,18 @@ void print_stopped_early(const Mesh& mesh) {
                  to_string(mesh.stop_reason));
 }
 
+void print_refinement_losses(const Mesh& mesh) {
+  const RefinementStats& r = mesh.refinement;
+  const size_t lost = r.duplicate_facet_centres + r.duplicate_cell_centres + r.hidden_points;
+  if (lost == 0 && r.hidden_vertices == 0) return;
+  std::fprintf(stderr,
+               "tessa: refinement: %zu refinement points not inserted (%zu facet centres and %zu "
+               "cell centres at existing vertices, %zu hidden by weights; their elements stay "
+               "as they are), %zu vertices hidden\n",
+               lost, r.duplicate_facet_centres, r.duplicate_cell_centres, r.hidden_points,
+               r.hidden_vertices);
+}
+
 void print_optimizer_reports(const Mesh& mesh) {
   for (const OptimizerReport& r : mesh.optimization) {
     const bool smoother = r.name == "odt" || r.name == "lloyd";

@@ -25,6 +25,9 @@ void clear_terminal_progress();
 
 // A line on stderr when the run stopped before meeting every criterion.
 void print_stopped_early(const Mesh& mesh);
+// One line on stderr when refinement could not insert some of its points or
+// an insertion hid vertices (mesh.refinement; --stats has every count).
+void print_refinement_losses(const Mesh& mesh);
 
 // One line on stderr per optimizer that ran.
 void print_optimizer_reports(const Mesh& mesh);
