@@ -11,10 +11,12 @@
 namespace tessa {
 
 enum class StopReason {
-  done,          // every criterion is met
-  max_vertices,  // MeshOptions::max_vertices reached
-  time_limit,    // MeshOptions::time_limit reached
-  cancelled,     // the progress callback asked to stop
+  done,            // every criterion is met
+  max_vertices,    // MeshOptions::max_vertices reached
+  time_limit,      // MeshOptions::time_limit reached
+  cancelled,       // the progress callback asked to stop
+  not_converging,  // criteria beyond the guaranteed range ran out of their budget
+                   // (MeshOptions::divergence_budget)
 };
 const char* to_string(StopReason r);
 

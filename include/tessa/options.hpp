@@ -91,6 +91,17 @@ struct MeshOptions {
   Manifold manifold = Manifold::non_manifold;
   size_t max_vertices = 0;  // 0: no bound
   double time_limit = 0;    // seconds of refinement; 0: no bound
+  // Delaunay refinement is guaranteed to end for facet angles up to 30
+  // degrees and radius-edge ratios from 2 up; beyond them it may refine
+  // forever (elements shrink without end where no mesh can meet the
+  // criteria). There refinement first meets the nearest guaranteed criteria
+  // (facet angle 30, ratio 2, every other criterion as asked), then goes on
+  // towards the asked ones with at most divergence_budget times the vertices
+  // that took. When they run out the run stops with
+  // StopReason::not_converging, and the mesh is the one that meets the
+  // guaranteed criteria (it is then optimized as usual). 0: no budget (bound
+  // the run with max_vertices or time_limit).
+  double divergence_budget = 8;
   OptimizeOptions optimize;
   ProgressCallback progress;
   bool validate = false;  // debug: check the triangulation after each stage

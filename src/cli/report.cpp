@@ -34,6 +34,13 @@ void clear_terminal_progress() {
 }
 
 void print_stopped_early(const Mesh& mesh) {
+  if (mesh.stop_reason == StopReason::not_converging) {
+    std::fprintf(stderr,
+                 "tessa: stopped early: not_converging (refinement towards a facet angle over 30 "
+                 "or a radius-edge ratio under 2 ran out of its budget; the mesh meets facet "
+                 "angle 30 and ratio 2 instead)\n");
+    return;
+  }
   if (mesh.stop_reason != StopReason::done)
     std::fprintf(stderr, "tessa: stopped early: %s (the mesh does not meet every criterion)\n",
                  to_string(mesh.stop_reason));

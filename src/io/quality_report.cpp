@@ -30,6 +30,8 @@ const char* to_string(StopReason r) {
       return "time_limit";
     case StopReason::cancelled:
       return "cancelled";
+    case StopReason::not_converging:
+      return "not_converging";
   }
   return "unknown";
 }

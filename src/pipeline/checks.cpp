@@ -59,12 +59,12 @@ std::vector<std::string> check_criteria(const MeshCriteria& c) {
          util::format_number(c.facet.angle));
   if (c.facet.angle > 30)
     warnings.push_back("facet_angle " + util::format_number(c.facet.angle) +
-                       " is over 30 degrees: refinement may not terminate (bound it with "
-                       "max_vertices or time_limit)");
+                       " is over 30 degrees: refinement may not terminate (it stops with "
+                       "not_converging once divergence_budget runs out)");
   if (c.cell.radius_edge_ratio > 0 && c.cell.radius_edge_ratio < 2)
     warnings.push_back("cell_radius_edge_ratio " + util::format_number(c.cell.radius_edge_ratio) +
-                       " is under 2: refinement may not terminate (bound it with max_vertices "
-                       "or time_limit)");
+                       " is under 2: refinement may not terminate (it stops with "
+                       "not_converging once divergence_budget runs out)");
   if (!c.facet.size.is_set() && !c.facet.distance.is_set() && c.facet.angle == 0 &&
       !c.cell.size.is_set() && c.cell.radius_edge_ratio == 0)
     warnings.push_back("no criterion is set: the mesh will be as coarse as the initial points");
@@ -112,6 +112,7 @@ void check_optimize(const OptimizeOptions& o) {
 
 void check_options(const MeshOptions& o) {
   seconds(o.time_limit, "time_limit");
+  non_negative(o.divergence_budget, "divergence_budget");
   check_optimize(o.optimize);
 }
 

@@ -1,7 +1,10 @@
 // make_mesh and refine_mesh: the driver over the named stages of the
 // pipeline. Reads top to bottom: check, initialize, protect, refine,
 // optimize, extract; each stage timed in the mesh's report.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <memory>
 #include <string>
 
 #include "mesher/initialize.hpp"
@@ -49,6 +52,46 @@ void protect(const mesher::MeshComplex& complex) {
                     " feature curves, and their protection is not built yet");
 }
 
+// The refine stage. Within the criteria that guarantee termination (facet
+// angle <= 30, radius-edge ratio >= 2 or off) one refinement. Beyond them,
+// first the nearest guaranteed criteria, then the asked ones within
+// divergence_budget times the vertices that took (MeshOptions); when the
+// budget runs out the run stops with not_converging and returns the mesh of
+// the guaranteed criteria (the complex is rebuilt from it), rather than
+// running for hours or handing back whatever the last insertions left.
+StopReason refine(std::unique_ptr<mesher::MeshComplex>& complex, const MeshCriteria& criteria,
+                  const MeshOptions& options, RefinementStats& stats) {
+  const bool guaranteed = criteria.facet.angle <= 30 && (criteria.cell.radius_edge_ratio == 0 ||
+                                                         criteria.cell.radius_edge_ratio >= 2);
+  if (guaranteed || options.divergence_budget == 0)
+    return mesher::Refiner(*complex, criteria, options).refine(stats);
+  const auto t0 = Clock::now();
+  MeshCriteria safe = criteria;
+  safe.facet.angle = std::min(criteria.facet.angle, 30.0);
+  if (safe.cell.radius_edge_ratio > 0) safe.cell.radius_edge_ratio = 2;
+  const StopReason first = mesher::Refiner(*complex, safe, options).refine(stats);
+  if (first != StopReason::done) return first;
+  const Mesh converged = complex->extract();
+  const RefinementStats converged_stats = stats;
+  MeshOptions bounded = options;
+  const double cap =
+      std::ceil(options.divergence_budget * double(complex->triangulation().number_of_vertices()));
+  const bool budget_binds = options.max_vertices == 0 || cap < double(options.max_vertices);
+  if (budget_binds) bounded.max_vertices = size_t(cap);
+  if (options.time_limit > 0) {  // what the first part left
+    bounded.time_limit = options.time_limit - seconds_since(t0);
+    if (bounded.time_limit <= 0) return StopReason::time_limit;
+  }
+  const StopReason why = mesher::Refiner(*complex, criteria, bounded).refine(stats);
+  if (why != StopReason::max_vertices || !budget_binds) return why;
+  complex = std::make_unique<mesher::MeshComplex>(complex->domain());
+  RefinementStats rebuilt;
+  mesher::initialize_from_mesh(*complex, converged, options.seed, mesher::InputWeights::keep,
+                               "make_mesh", rebuilt);
+  stats = converged_stats;
+  return StopReason::not_converging;
+}
+
 Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& options,
          const Mesh* start) {
   const auto t0 = Clock::now();
@@ -56,34 +99,34 @@ Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& 
   pipeline::check_criteria_for(criteria, domain);
   pipeline::check_options(options);
 
-  mesher::MeshComplex complex(domain);
+  auto complex = std::make_unique<mesher::MeshComplex>(domain);
   RefinementStats stats;
   StageTimes times;
   timed(times.initialize, [&] {
     if (start)
-      mesher::initialize_from_mesh(complex, *start, options.seed, mesher::InputWeights::reset,
+      mesher::initialize_from_mesh(*complex, *start, options.seed, mesher::InputWeights::reset,
                                    "refine_mesh", stats);
     else
-      mesher::initialize_from_domain(complex, options.seed, stats);
+      mesher::initialize_from_domain(*complex, options.seed, stats);
   });
-  timed(times.protect, [&] { protect(complex); });
+  timed(times.protect, [&] { protect(*complex); });
   StopReason why = StopReason::done;
-  timed(times.refine, [&] { why = mesher::Refiner(complex, criteria, options).refine(stats); });
-  stats.subdomain_queries = complex.oracle_counts().subdomain;
-  stats.intersect_queries = complex.oracle_counts().intersect;
-  validate_if(options.validate, complex, "refinement");
+  timed(times.refine, [&] { why = refine(complex, criteria, options, stats); });
+  stats.subdomain_queries = complex->oracle_counts().subdomain;
+  stats.intersect_queries = complex->oracle_counts().intersect;
+  validate_if(options.validate, *complex, "refinement");
 
   std::vector<OptimizerReport> reports;
   if (why != StopReason::cancelled) {
     timed(times.optimize, [&] {
-      optimize::Mover mover(complex);
+      optimize::Mover mover(*complex);
       optimize::run_optimizers(mover, options.optimize, options.seed, options.progress, reports);
     });
-    validate_if(options.validate, complex, "optimization");
+    validate_if(options.validate, *complex, "optimization");
   }
 
   Mesh mesh;
-  timed(times.extract, [&] { mesh = complex.extract(); });
+  timed(times.extract, [&] { mesh = complex->extract(); });
   mesh.stop_reason = why;
   mesh.refinement = stats;
   if (start) mesh.optimization = start->optimization;

@@ -129,6 +129,15 @@ def test_bound(tmp):
     p = run(["mesh", "--facet-size", "0.02", "--cell-size", "0.02", "--max-vertices", "300",
              "--no-optimize", "-o", os.path.join(tmp, "b.mesh")])
     check("max_vertices" in p.stderr, "no word about the bound: %r" % p.stderr)
+    # Criteria no mesh can meet used to run for minutes: now a line says why
+    # the run stopped, and the mesh of the guaranteed criteria is written.
+    for flag, value in [("--facet-angle", "45"), ("--cell-radius-edge-ratio", "1")]:
+        out = os.path.join(tmp, "nc.mesh")
+        p = run(["mesh", flag, value, "--no-optimize", "-o", out])
+        lines = [l for l in p.stderr.splitlines() if "stopped early" in l]
+        check(len(lines) == 1 and lines[0].startswith("tessa: stopped early: not_converging"),
+              "%s %s: want one not_converging line: %r" % (flag, value, p.stderr))
+        check(os.path.exists(out), "%s %s: no mesh written" % (flag, value))
 
 
 def test_no_optimize(tmp):

@@ -138,6 +138,39 @@ TEST(Pipeline, EveryStageIsTimed) {
   EXPECT_GT(m.refinement.subdomain_queries, m.vertices.size());
 }
 
+// Beyond the criteria that guarantee termination refinement used to run for
+// minutes (facet angle 45, radius-edge ratio 1 on the sphere); now it stops
+// with not_converging and returns the mesh of the nearest guaranteed criteria.
+TEST(Pipeline, CriteriaThatCannotBeMetStopWithNotConverging) {
+  const auto d = ball();
+  MeshOptions o;
+  o.optimize = OptimizeOptions::none();
+  const Mesh guaranteed = make_mesh(*d, sphere_criteria(0.2), o);
+  ASSERT_EQ(guaranteed.stop_reason, StopReason::done);
+  for (auto edit : {+[](MeshCriteria& c) { c.facet.angle = 45; },
+                    +[](MeshCriteria& c) { c.cell.radius_edge_ratio = 1; }}) {
+    MeshCriteria c = sphere_criteria(0.2);
+    edit(c);
+    EXPECT_FALSE(check_criteria(c).empty());  // warned
+    const Mesh m = make_mesh(*d, c, o);
+    EXPECT_EQ(m.stop_reason, StopReason::not_converging);
+    EXPECT_EQ(m.vertices.size(), guaranteed.vertices.size());
+    EXPECT_EQ(m.tetrahedra.size(), guaranteed.tetrahedra.size());
+    EXPECT_EQ(m.refinement.facet_centres, guaranteed.refinement.facet_centres);
+  }
+  // A ratio under 2 that this mesh already meets ends as usual.
+  MeshCriteria c = sphere_criteria(0.2);
+  c.cell.radius_edge_ratio = 1.9;
+  EXPECT_EQ(make_mesh(*d, c, o).stop_reason, StopReason::done);
+  // Without a budget, the caller's bound stops it.
+  c.facet.angle = 45;
+  o.divergence_budget = 0;
+  o.max_vertices = 2000;
+  EXPECT_EQ(make_mesh(*d, c, o).stop_reason, StopReason::max_vertices);
+  o.divergence_budget = -1;
+  EXPECT_EQ(field_of([&] { make_mesh(*d, c, o); }), "divergence_budget");
+}
+
 // A domain that reports sharp features: the protect stage cannot keep them
 // yet, and says so instead of meshing without them.
 class FeaturedBall final : public Domain {
