@@ -1,0 +1,310 @@
+// Regular triangulation, insertion (triangulation layer): the conflict test,
+// Bowyer-Watson insertion with the power test (locate, conflict zone, star of
+// its boundary) and bulk insertion in BRIO order.
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "geometry/predicates.hpp"
+#include "tessa/error.hpp"
+#include "triangulation/spatial_sort.hpp"
+#include "triangulation/triangulation.hpp"
+#include "triangulation/triangulation_impl.hpp"
+
+namespace tessa::triangulation {
+
+using geometry::orient3d;
+using geometry::power_test;
+using geometry::power_test_sos;
+
+bool Triangulation::conflict_infinite(TetId t, const Vec3& p, double wp, VertexId key) const {
+  const VertexId* tv = &tets_[8 * t];
+  const int g = index_of(t, kGhost);
+  const Vec3* q[4];
+  for (int i = 0; i < 4; ++i) q[i] = i == g ? &p : &points_[tv[i]];
+  const int o = orient3d(*q[0], *q[1], *q[2], *q[3]);
+  if (o != 0) return o > 0;
+  // On the plane of the hull facet: decided by the finite tetrahedron behind
+  // it, whose orthogonal sphere cuts that plane in the facet's orthogonal
+  // circle (and whose opposite vertex never decides the perturbation).
+  return conflict(neighbor(t, g), p, wp, key);
+}
+
+bool Triangulation::conflict(TetId t, const Vec3& p, double wp, VertexId key) const {
+  if (weighted_ || wp != 0.0) {
+    if (!weighted_) {
+      // An unweighted triangulation queried with a weighted point.
+      const VertexId* tv = &tets_[8 * t];
+      if (is_infinite(t)) return conflict_infinite(t, p, wp, key);
+      const Vec3 &a = points_[tv[0]], &b = points_[tv[1]], &c = points_[tv[2]], &d = points_[tv[3]];
+      const int s = power_test(a, 0, b, 0, c, 0, d, 0, p, wp);
+      if (s != 0) return s > 0;
+      return power_test_sos(a, 0, tv[0], b, 0, tv[1], c, 0, tv[2], d, 0, tv[3], p, wp, key) > 0;
+    }
+    return conflict_impl<true>(t, p, wp, key);
+  }
+  return conflict_impl<false>(t, p, wp, key);
+}
+
+bool Triangulation::in_conflict(TetId t, const Vec3& p, double w, VertexId key) const {
+  return conflict(t, p, w, key);
+}
+
+InsertResult Triangulation::insert(const Vec3& p, double w, TetId hint) {
+  return insert(p, w, hint, CavityFilter());
+}
+
+InsertResult Triangulation::insert(const Vec3& p, double w, TetId hint,
+                                   const CavityFilter& accept) {
+  scratch_->journal_valid = false;
+  check_input(p, w, points_.size());
+  const VertexId v = new_vertex(p, w);
+  if (dimension_ < 3) {
+    pending_.push_back(v);
+    try_make_3d();
+    if (dimension_ < 3) return {v, InsertStatus::pending, 0};
+    // The pending points, this one included, were placed by try_make_3d.
+    if (vstate_[v] == VertexState::active) return {v, InsertStatus::inserted, 0};
+    return {kNoVertex, InsertStatus::hidden, 0};
+  }
+  InsertResult r = insert_vertex(v, hint, accept ? &accept : nullptr);
+  if (r.status != InsertStatus::inserted) {
+    // Not stored: give the id back (it is the last one).
+    points_.pop_back();
+    if (weighted_) weights_.pop_back();
+    vertex_tet_.pop_back();
+    vstate_.pop_back();
+    --n_hidden_;
+  }
+  return r;
+}
+
+std::vector<VertexId> Triangulation::insert_bulk(std::span<const Vec3> pts,
+                                                 std::span<const double> ws, uint64_t seed,
+                                                 BulkIds ids) {
+  scratch_->journal_valid = false;
+  if (!ws.empty() && ws.size() != pts.size())
+    throw InputError("triangulation: " + std::to_string(ws.size()) + " weights for " +
+                     std::to_string(pts.size()) + " points");
+  for (size_t i = 0; i < pts.size(); ++i) check_input(pts[i], ws.empty() ? 0.0 : ws[i], i);
+  reserve(points_.size() + pts.size());
+  const std::vector<uint32_t> order = brio_order(pts, seed);
+  // Vertex k of this call is input point order[k] (spatial ids: the points
+  // array is then in insertion order, so the walk and the conflict search
+  // read memory that the previous insertions just touched), or point k.
+  const VertexId base = VertexId(points_.size());
+  const bool spatial = ids == BulkIds::spatial;
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const size_t i = spatial ? order[k] : k;
+    new_vertex(pts[i], ws.empty() ? 0.0 : ws[i]);
+  }
+  std::vector<VertexId> result(pts.size(), kNoVertex);
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const size_t i = order[k];
+    const VertexId v = base + VertexId(spatial ? k : i);
+    if (dimension_ < 3) {
+      pending_.push_back(v);
+      try_make_3d();
+      continue;
+    }
+    const InsertResult r = insert_vertex(v, kNoTet);
+    result[i] = r.status == InsertStatus::duplicate ? r.vertex : v;
+  }
+  // Points placed by try_make_3d or still pending get their own id; points
+  // hidden by a later insertion lose it.
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const size_t i = spatial ? order[k] : k;
+    const VertexId v = base + VertexId(k);
+    if (vstate_[v] == VertexState::active || vstate_[v] == VertexState::pending)
+      result[i] = v;
+    else if (result[i] == v)
+      result[i] = kNoVertex;
+  }
+  return result;
+}
+// ---------------------------------------------------------------------------
+// Insertion
+
+InsertResult Triangulation::insert_vertex(VertexId v, TetId hint, const CavityFilter* accept) {
+  return weighted_ ? insert_vertex_impl<true>(v, hint, accept)
+                   : insert_vertex_impl<false>(v, hint, accept);
+}
+
+// Replaces the cavity (cavity_, marked kIn, its boundary in S.boundary with
+// the outer neighbours marked kOut) by the cone from v over its boundary,
+// reusing the cavity's slots; clears the marks and fills created_.
+void Triangulation::star_cavity() {
+  Scratch& S = *scratch_;
+  uint8_t* mark = mark_.data();
+  created_.clear();
+  for (TetId c : cavity_)
+    if (is_infinite(c)) --n_infinite_tets_;
+  S.reset_edges(S.boundary.size() * 3 / 2 + 1);
+  size_t reuse = 0;
+  for (const auto& b : S.boundary) {
+    TetId t;
+    if (reuse < cavity_.size()) {
+      t = cavity_[reuse++];
+    } else {
+      t = new_tet();
+      mark = mark_.data();
+    }
+    created_.push_back(t);
+    mark[t] = 0;
+    VertexId* tv = &tets_[8 * t];
+    std::memcpy(tv, b.v, sizeof b.v);
+    bool infinite = false;
+    for (int i = 0; i < 4; ++i) {
+      if (tv[i] == kGhost)
+        infinite = true;
+      else
+        vertex_tet_[tv[i]] = t;
+    }
+    n_infinite_tets_ += infinite;
+    tets_[8 * t + 4 + b.f] = b.outer;
+    tets_[slot_index(b.outer)] = 4 * t + b.f;
+    // The three facets through v: matched with their twins by the edge they
+    // have opposite to v's side.
+    for (int k = 0; k < 3; ++k) {
+      const int i = kOther[b.f][k][0];
+      const VertexId e0 = tv[kOther[b.f][k][1]], e1 = tv[kOther[b.f][k][2]];
+      const uint64_t key = e0 < e1 ? (uint64_t(e0) << 32 | e1) : (uint64_t(e1) << 32 | e0);
+      const uint32_t twin = S.match_edge(key, 4 * t + uint32_t(i));
+      if (twin != kNoTet) {
+        tets_[8 * t + 4 + i] = twin;
+        tets_[slot_index(twin)] = 4 * t + uint32_t(i);
+      }
+    }
+  }
+  for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+  // Cavity slots not reused (v hid vertices, or a move's region had more
+  // tetrahedra than boundary facets) are freed.
+  for (; reuse < cavity_.size(); ++reuse) {
+    const TetId c = cavity_[reuse];
+    tets_[8 * c] = kDeadMark;
+    mark[c] = 0;
+    free_tets_.push_back(c);
+    --n_tets_;
+  }
+}
+
+template <bool kWeighted>
+InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const CavityFilter* accept) {
+  Scratch& S = *scratch_;
+  const Vec3& p = points_[v];
+  const TetId t0 = locate_from(p, hint);
+  cavity_.clear();
+  created_.clear();
+
+  if (!is_infinite(t0)) {
+    // A point at an existing vertex is a duplicate unless it is heavier.
+    for (int i = 0; i < 4; ++i) {
+      const VertexId u = tets_[8 * t0 + i];
+      if (points_[u] == p && weight(v) <= weight(u)) {
+        vstate_[v] = VertexState::hidden;
+        ++n_hidden_;
+        return {u, InsertStatus::duplicate, 0};
+      }
+    }
+  }
+  const double wv = kWeighted ? weights_[v] : 0.0;
+  if (!conflict_impl<kWeighted>(t0, p, wv, v)) {
+    vstate_[v] = VertexState::hidden;
+    ++n_hidden_;
+    return {kNoVertex, InsertStatus::hidden, 0};
+  }
+
+  // Conflict zone: depth-first search from t0 through conflicting neighbours.
+  // Marks: kIn for the cavity, kOut for tested neighbours outside it; both
+  // are cleared again below (all of them are boundary neighbours or reused).
+  uint8_t* mark = mark_.data();
+  S.stack.clear();
+  S.boundary.clear();
+  mark[t0] = kIn;
+  cavity_.push_back(t0);
+  // Breadth first, with cavity_ as the queue: a tetrahedron found in conflict
+  // has its record in cache, so its neighbours' records are prefetched then
+  // and have arrived by the time it is expanded.
+  for (int f = 0; f < 4; ++f) __builtin_prefetch(&tets_[8 * size_t(tets_[8 * t0 + 4 + f] >> 2)]);
+  for (size_t q = 0; q < cavity_.size(); ++q) {
+    const TetId c = cavity_[q];
+    for (int f = 0; f < 4; ++f) {
+      const uint32_t slot = tets_[8 * c + 4 + f];
+      const TetId n = slot >> 2;
+      if (mark[n] == kIn) continue;
+      if (mark[n] != kOut) {
+        if (conflict_impl<kWeighted>(n, p, wv, v)) {
+          mark[n] = kIn;
+          cavity_.push_back(n);
+          for (int g = 0; g < 4; ++g)
+            __builtin_prefetch(&tets_[8 * size_t(tets_[8 * n + 4 + g] >> 2)]);
+          continue;
+        }
+        mark[n] = kOut;
+      }
+      S.add_boundary(&tets_[8 * c], f, v, slot);
+    }
+  }
+
+  if (accept && !(*accept)(cavity_)) {
+    for (TetId c : cavity_) mark[c] = 0;
+    for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+    cavity_.clear();
+    vstate_[v] = VertexState::hidden;  // given back by insert()
+    ++n_hidden_;
+    return {kNoVertex, InsertStatus::rejected, 0};
+  }
+
+  // Vertices inside the cavity but on no boundary facet are hidden by v.
+  uint32_t n_hidden_by_v = 0;
+  if constexpr (kWeighted) {
+    if (++S.vstamp == 0) {
+      std::fill(S.vertex_stamp.begin(), S.vertex_stamp.end(), 0u);
+      S.vstamp = 1;
+    }
+    const uint32_t on_boundary = S.vstamp;
+    for (const auto& b : S.boundary)
+      for (int i = 0; i < 4; ++i)
+        if (b.v[i] != kGhost) S.vertex_stamp[b.v[i]] = on_boundary;
+    if (S.refuse_hiding) {
+      const bool hides = std::any_of(cavity_.begin(), cavity_.end(), [&](TetId c) {
+        for (int i = 0; i < 4; ++i) {
+          const VertexId u = tets_[8 * c + i];
+          if (u != kGhost && S.vertex_stamp[u] != on_boundary) return true;
+        }
+        return false;
+      });
+      if (hides) {  // nothing changed yet
+        for (TetId c : cavity_) mark[c] = 0;
+        for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+        cavity_.clear();
+        vstate_[v] = VertexState::hidden;
+        ++n_hidden_;
+        return {kNoVertex, InsertStatus::rejected, 0};
+      }
+    }
+    for (TetId c : cavity_)
+      for (int i = 0; i < 4; ++i) {
+        const VertexId u = tets_[8 * c + i];
+        if (u == kGhost || S.vertex_stamp[u] == on_boundary) continue;
+        S.vertex_stamp[u] = on_boundary;
+        vstate_[u] = VertexState::hidden;
+        vertex_tet_[u] = kNoTet;
+        --n_active_vertices_;
+        ++n_hidden_;
+        ++n_hidden_by_v;
+      }
+  }
+
+  if (S.journal_insert)  // a move's insertion step: keep the old tetrahedra's records
+    for (TetId c : cavity_)
+      if (!std::binary_search(S.created_first.begin(), S.created_first.end(), c))
+        journal_tets(std::span<const TetId>(&c, 1));
+  star_cavity();
+  vstate_[v] = VertexState::active;
+  ++n_active_vertices_;
+  last_tet_ = created_.front();
+  return {v, InsertStatus::inserted, n_hidden_by_v};
+}
+
+}  // namespace tessa::triangulation
