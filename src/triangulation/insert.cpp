@@ -18,7 +18,7 @@ using geometry::power_test;
 using geometry::power_test_sos;
 
 bool Triangulation::conflict_infinite(TetId t, const Vec3& p, double wp, VertexId key) const {
-  const VertexId* tv = &tets_[8 * t];
+  const VertexId* tv = records_[t].v;
   const int g = index_of(t, kGhost);
   const Vec3* q[4];
   for (int i = 0; i < 4; ++i) q[i] = i == g ? &p : &points_[tv[i]];
@@ -34,7 +34,7 @@ bool Triangulation::conflict(TetId t, const Vec3& p, double wp, VertexId key) co
   if (weighted_ || wp != 0.0) {
     if (!weighted_) {
       // An unweighted triangulation queried with a weighted point.
-      const VertexId* tv = &tets_[8 * t];
+      const VertexId* tv = records_[t].v;
       if (is_infinite(t)) return conflict_infinite(t, p, wp, key);
       const Vec3 &a = points_[tv[0]], &b = points_[tv[1]], &c = points_[tv[2]], &d = points_[tv[3]];
       const int s = power_test(a, 0, b, 0, c, 0, d, 0, p, wp);
@@ -139,7 +139,7 @@ void Triangulation::star_cavity() {
   created_.clear();
   for (TetId c : cavity_)
     if (is_infinite(c)) --n_infinite_tets_;
-  S.reset_edges(S.boundary.size() * 3 / 2 + 1);
+  const Scratch::EdgeTable edges = S.reset_edges(S.boundary.size() * 3 / 2 + 1);
   size_t reuse = 0;
   for (const auto& b : S.boundary) {
     TetId t;
@@ -151,7 +151,7 @@ void Triangulation::star_cavity() {
     }
     created_.push_back(t);
     mark[t] = 0;
-    VertexId* tv = &tets_[8 * t];
+    VertexId* tv = records_[t].v;
     std::memcpy(tv, b.v, sizeof b.v);
     bool infinite = false;
     for (int i = 0; i < 4; ++i) {
@@ -161,27 +161,29 @@ void Triangulation::star_cavity() {
         vertex_tet_[tv[i]] = t;
     }
     n_infinite_tets_ += infinite;
-    tets_[8 * t + 4 + b.f] = b.outer;
-    tets_[slot_index(b.outer)] = 4 * t + b.f;
+    // (Local copies: the stores below may alias b in the compiler's eyes.)
+    const int f = b.f;
+    const FacetSlot outer = b.outer;
+    records_[t].adj[f] = outer;
+    adj_at(outer) = FacetSlot(t, f);
     // The three facets through v: matched with their twins by the edge they
     // have opposite to v's side.
-    for (int k = 0; k < 3; ++k) {
-      const int i = kOther[b.f][k][0];
-      const VertexId e0 = tv[kOther[b.f][k][1]], e1 = tv[kOther[b.f][k][2]];
-      const uint64_t key = e0 < e1 ? (uint64_t(e0) << 32 | e1) : (uint64_t(e1) << 32 | e0);
-      const uint32_t twin = S.match_edge(key, 4 * t + uint32_t(i));
-      if (twin != kNoTet) {
-        tets_[8 * t + 4 + i] = twin;
-        tets_[slot_index(twin)] = 4 * t + uint32_t(i);
+    for (const auto& other : kOther[f]) {
+      const int i = other[0];
+      const VertexId e0 = tv[other[1]], e1 = tv[other[2]];
+      const FacetSlot twin = edges.match(edge_key(e0, e1), FacetSlot(t, i));
+      if (!twin.is_none()) {
+        records_[t].adj[i] = twin;
+        adj_at(twin) = FacetSlot(t, i);
       }
     }
   }
-  for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+  for (const auto& b : S.boundary) mark[b.outer.tet()] = 0;
   // Cavity slots not reused (v hid vertices, or a move's region had more
   // tetrahedra than boundary facets) are freed.
   for (; reuse < cavity_.size(); ++reuse) {
     const TetId c = cavity_[reuse];
-    tets_[8 * c] = kDeadMark;
+    records_[c].v[0] = kDeadMark;
     mark[c] = 0;
     free_tets_.push_back(c);
     --n_tets_;
@@ -199,7 +201,7 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
   if (!is_infinite(t0)) {
     // A point at an existing vertex is a duplicate unless it is heavier.
     for (int i = 0; i < 4; ++i) {
-      const VertexId u = tets_[8 * t0 + i];
+      const VertexId u = records_[t0].v[i];
       if (points_[u] == p && weight(v) <= weight(u)) {
         vstate_[v] = VertexState::hidden;
         ++n_hidden_;
@@ -214,41 +216,39 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
     return {kNoVertex, InsertStatus::hidden, 0};
   }
 
-  // Conflict zone: depth-first search from t0 through conflicting neighbours.
+  // Conflict zone: a search from t0 through conflicting neighbours.
   // Marks: kIn for the cavity, kOut for tested neighbours outside it; both
   // are cleared again below (all of them are boundary neighbours or reused).
   uint8_t* mark = mark_.data();
-  S.stack.clear();
   S.boundary.clear();
   mark[t0] = kIn;
   cavity_.push_back(t0);
   // Breadth first, with cavity_ as the queue: a tetrahedron found in conflict
   // has its record in cache, so its neighbours' records are prefetched then
   // and have arrived by the time it is expanded.
-  for (int f = 0; f < 4; ++f) __builtin_prefetch(&tets_[8 * size_t(tets_[8 * t0 + 4 + f] >> 2)]);
+  for (int f = 0; f < 4; ++f) __builtin_prefetch(&records_[records_[t0].adj[f].tet()]);
   for (size_t q = 0; q < cavity_.size(); ++q) {
     const TetId c = cavity_[q];
     for (int f = 0; f < 4; ++f) {
-      const uint32_t slot = tets_[8 * c + 4 + f];
-      const TetId n = slot >> 2;
+      const FacetSlot slot = records_[c].adj[f];
+      const TetId n = slot.tet();
       if (mark[n] == kIn) continue;
       if (mark[n] != kOut) {
         if (conflict_impl<kWeighted>(n, p, wv, v)) {
           mark[n] = kIn;
           cavity_.push_back(n);
-          for (int g = 0; g < 4; ++g)
-            __builtin_prefetch(&tets_[8 * size_t(tets_[8 * n + 4 + g] >> 2)]);
+          for (int g = 0; g < 4; ++g) __builtin_prefetch(&records_[records_[n].adj[g].tet()]);
           continue;
         }
         mark[n] = kOut;
       }
-      S.add_boundary(&tets_[8 * c], f, v, slot);
+      S.add_boundary(records_[c].v, f, v, slot);
     }
   }
 
   if (accept && !(*accept)(cavity_)) {
     for (TetId c : cavity_) mark[c] = 0;
-    for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+    for (const auto& b : S.boundary) mark[b.outer.tet()] = 0;
     cavity_.clear();
     vstate_[v] = VertexState::hidden;  // given back by insert()
     ++n_hidden_;
@@ -269,14 +269,14 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
     if (S.refuse_hiding) {
       const bool hides = std::any_of(cavity_.begin(), cavity_.end(), [&](TetId c) {
         for (int i = 0; i < 4; ++i) {
-          const VertexId u = tets_[8 * c + i];
+          const VertexId u = records_[c].v[i];
           if (u != kGhost && S.vertex_stamp[u] != on_boundary) return true;
         }
         return false;
       });
       if (hides) {  // nothing changed yet
         for (TetId c : cavity_) mark[c] = 0;
-        for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+        for (const auto& b : S.boundary) mark[b.outer.tet()] = 0;
         cavity_.clear();
         vstate_[v] = VertexState::hidden;
         ++n_hidden_;
@@ -285,7 +285,7 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
     }
     for (TetId c : cavity_)
       for (int i = 0; i < 4; ++i) {
-        const VertexId u = tets_[8 * c + i];
+        const VertexId u = records_[c].v[i];
         if (u == kGhost || S.vertex_stamp[u] == on_boundary) continue;
         S.vertex_stamp[u] = on_boundary;
         vstate_[u] = VertexState::hidden;

@@ -14,10 +14,10 @@ TetId Triangulation::locate(const Vec3& p, TetId hint) const {
 }
 
 TetId Triangulation::locate_from(const Vec3& p, TetId t) const {
-  if (t == kNoTet || t >= tet_capacity() || tets_[8 * t] == kDeadMark) t = last_tet_;
-  if (t == kNoTet || t >= tet_capacity() || tets_[8 * t] == kDeadMark) {
+  if (t == kNoTet || t >= tet_capacity() || records_[t].v[0] == kDeadMark) t = last_tet_;
+  if (t == kNoTet || t >= tet_capacity() || records_[t].v[0] == kDeadMark) {
     t = 0;
-    while (tets_[8 * t] == kDeadMark) ++t;
+    while (records_[t].v[0] == kDeadMark) ++t;
   }
   if (is_infinite(t)) t = neighbor(t, ghost_index(t));
   // Visibility walk, crossing a facet that separates t from p; the facet order
@@ -26,10 +26,11 @@ TetId Triangulation::locate_from(const Vec3& p, TetId t) const {
   const size_t budget = 64 + 4 * n_tets_;
   TetId prev = kNoTet;
   for (size_t step = 0; step < budget; ++step) {
-    const VertexId* tv = &tets_[8 * t];
+    const TetRecord& rt = records_[t];
+    const VertexId* tv = rt.v;
     // The next tetrahedron is one of these: start loading them all while the
     // orientation tests decide which.
-    for (int f = 0; f < 4; ++f) __builtin_prefetch(&tets_[8 * size_t(tv[4 + f] >> 2)]);
+    for (int f = 0; f < 4; ++f) __builtin_prefetch(&records_[rt.adj[f].tet()]);
     rng_state_ ^= rng_state_ << 13;
     rng_state_ ^= rng_state_ >> 7;
     rng_state_ ^= rng_state_ << 17;
@@ -37,7 +38,7 @@ TetId Triangulation::locate_from(const Vec3& p, TetId t) const {
     TetId next = kNoTet;
     for (int k = 0; k < 4; ++k) {
       const int f = (r + k) & 3;
-      const TetId n = tets_[8 * t + 4 + f] >> 2;
+      const TetId n = rt.adj[f].tet();
       if (n == prev) continue;
       const Vec3& a = points_[tv[kFacet[f][0]]];
       const Vec3& b = points_[tv[kFacet[f][1]]];
@@ -59,8 +60,8 @@ TetId Triangulation::locate_from(const Vec3& p, TetId t) const {
 TetId Triangulation::locate_scan(const Vec3& p) const {
   TetId outside = kNoTet;
   for (TetId t = 0; t < tet_capacity(); ++t) {
-    if (tets_[8 * t] == kDeadMark) continue;
-    const VertexId* tv = &tets_[8 * t];
+    if (records_[t].v[0] == kDeadMark) continue;
+    const VertexId* tv = records_[t].v;
     if (is_infinite(t)) {
       if (outside != kNoTet) continue;
       const int g = ghost_index(t);

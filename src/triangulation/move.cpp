@@ -121,19 +121,19 @@ void Triangulation::restore_removed(VertexId v) {
     free_tets_.pop_back();
     ++n_tets_;
     mark_[r.slot] = 0;
-    std::memcpy(&tets_[8 * size_t(r.slot)], r.w, sizeof r.w);
+    records_[r.slot] = r.rec;
     bool infinite = false;
     for (int j = 0; j < 4; ++j) {
-      if (r.w[j] == kGhost)
+      if (r.rec.v[j] == kGhost)
         infinite = true;
       else
-        vertex_tet_[r.w[j]] = r.slot;
+        vertex_tet_[r.rec.v[j]] = r.slot;
     }
     n_infinite_tets_ += infinite;
     for (int f = 0; f < 4; ++f) {
-      const uint32_t outer = r.w[4 + f];
-      if (!std::binary_search(star.begin(), star.end(), outer >> 2))
-        tets_[slot_index(outer)] = 4 * r.slot + uint32_t(f);
+      const FacetSlot outer = r.rec.adj[f];
+      if (!std::binary_search(star.begin(), star.end(), outer.tet()))
+        adj_at(outer) = FacetSlot(r.slot, f);
     }
   }
   points_[v] = S.journal_p;
@@ -156,13 +156,13 @@ void Triangulation::tets_before_move(std::vector<TetId>& slots,
   if (S.journal.empty()) {  // in place: the same tetrahedra, the vertex elsewhere
     for (TetId t : cavity_) {
       slots.push_back(t);
-      vertices.insert(vertices.end(), &tets_[8 * t], &tets_[8 * t] + 4);
+      vertices.insert(vertices.end(), records_[t].v, records_[t].v + 4);
     }
     return;
   }
   for (const auto& r : S.journal) {
     slots.push_back(r.slot);
-    vertices.insert(vertices.end(), r.w, r.w + 4);
+    vertices.insert(vertices.end(), r.rec.v, r.rec.v + 4);
   }
 }
 
@@ -176,7 +176,7 @@ void Triangulation::journal_tets(std::span<const TetId> tets) {
   for (TetId t : tets) {
     Scratch::Record r;
     r.slot = t;
-    std::memcpy(r.w, &tets_[8 * t], sizeof r.w);
+    r.rec = records_[t];
     S.journal.push_back(r);
   }
 }
@@ -215,33 +215,35 @@ void Triangulation::undo_move() {
     const TetId t = created_[i];
     bool infinite = false;
     for (int j = 0; j < 4; ++j) {
-      tets_[8 * t + j] = r.w[j];
-      if (r.w[j] == kGhost)
+      records_[t].v[j] = r.rec.v[j];
+      if (r.rec.v[j] == kGhost)
         infinite = true;
       else
-        vertex_tet_[r.w[j]] = t;
+        vertex_tet_[r.rec.v[j]] = t;
     }
     n_infinite_tets_ += infinite;
     for (int f = 0; f < 4; ++f) {
-      std::array<VertexId, 3> k = {r.w[kFacet[f][0]], r.w[kFacet[f][1]], r.w[kFacet[f][2]]};
+      std::array<VertexId, 3> k = {r.rec.v[kFacet[f][0]], r.rec.v[kFacet[f][1]],
+                                   r.rec.v[kFacet[f][2]]};
       std::sort(k.begin(), k.end());
-      keys.push_back({k, 4 * uint32_t(i) + uint32_t(f)});  // by journal index
+      keys.push_back({k, FacetSlot(TetId(i), f)});  // by journal index
     }
   }
   std::sort(keys.begin(), keys.end());
-  auto slot_of = [&](uint32_t k) { return 4 * created_[k >> 2] + (k & 3); };
+  // From journal indices to the restored tetrahedra's slots.
+  auto slot_of = [&](FacetSlot k) { return FacetSlot(created_[k.tet()], k.facet()); };
   for (size_t i = 0; i < keys.size(); ++i) {
-    const uint32_t a = slot_of(keys[i].slot);
+    const FacetSlot a = slot_of(keys[i].slot);
     if (i + 1 < keys.size() && keys[i + 1].k == keys[i].k) {
-      const uint32_t b = slot_of(keys[i + 1].slot);
-      tets_[slot_index(a)] = b;
-      tets_[slot_index(b)] = a;
+      const FacetSlot b = slot_of(keys[i + 1].slot);
+      adj_at(a) = b;
+      adj_at(b) = a;
       ++i;
       continue;
     }
-    const uint32_t outer = S.journal[keys[i].slot >> 2].w[4 + (keys[i].slot & 3)];
-    tets_[slot_index(a)] = outer;
-    tets_[slot_index(outer)] = a;
+    const FacetSlot outer = S.journal[keys[i].slot.tet()].rec.adj[keys[i].slot.facet()];
+    adj_at(a) = outer;
+    adj_at(outer) = a;
   }
   cavity_.assign(gone.begin(), gone.end());
   undo_origins_.clear();
@@ -289,8 +291,8 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
   for (size_t q = 0; q < cavity_.size() && ok; ++q) {
     const TetId c = cavity_[q];
     for (int f = 0; f < 4; ++f) {
-      const uint32_t slot = tets_[8 * c + 4 + f];
-      const TetId n = slot >> 2;
+      const FacetSlot slot = records_[c].adj[f];
+      const TetId n = slot.tet();
       if (mark[n] == kIn) continue;
       if (mark[n] != kOut) {
         if (conflict(n, v)) {
@@ -304,7 +306,7 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
         }
         mark[n] = kOut;
       }
-      S.add_boundary(&tets_[8 * c], f, v, slot);
+      S.add_boundary(records_[c].v, f, v, slot);
     }
   }
   // Every cone tetrahedron positive; every edge of the boundary on exactly
@@ -319,8 +321,7 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
     }
     for (int k = 0; k < 3; ++k) {
       const VertexId e0 = b.v[kOther[b.f][k][1]], e1 = b.v[kOther[b.f][k][2]];
-      const uint64_t key = e0 < e1 ? (uint64_t(e0) << 32 | e1) : (uint64_t(e1) << 32 | e0);
-      edges.push_back({key, uint32_t(i)});
+      edges.push_back({edge_key(e0, e1), uint32_t(i)});
     }
   }
   // One facet between cone tetrahedra may fail the test: a 2-3 flip of it
@@ -362,14 +363,14 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
     std::sort(on.begin(), on.end());
     for (TetId c : cavity_)
       for (int j = 0; j < 4 && ok; ++j)
-        if (!std::binary_search(on.begin(), on.end(), tets_[8 * c + j])) ok = false;
+        if (!std::binary_search(on.begin(), on.end(), records_[c].v[j])) ok = false;
   }
   if (!ok) {
     for (TetId c : cavity_) mark[c] = 0;
-    for (const auto& b : S.boundary) mark[b.outer >> 2] = 0;
+    for (const auto& b : S.boundary) mark[b.outer.tet()] = 0;
     // Outer tetrahedra tested before the search stopped.
     for (TetId c : cavity_)
-      for (int f = 0; f < 4; ++f) mark[tets_[8 * c + 4 + f] >> 2] = 0;
+      for (int f = 0; f < 4; ++f) mark[records_[c].adj[f].tet()] = 0;
     place(v, old.p, old.w);
     cavity_.clear();
     return false;
@@ -430,8 +431,7 @@ bool Triangulation::plan_flip23(VertexId v, size_t edge_index, Flip23& fl) const
   // Boundary facets (e0, e1, a) and (e0, e1, b) against their outer
   // tetrahedra, both in the middle tetrahedron (a, b, e0, e1).
   for (const auto* bb : {&b1, &b2}) {
-    const TetId o = bb->outer >> 2;
-    const VertexId x = tets_[8 * o + (bb->outer & 3)];
+    const VertexId x = records_[bb->outer.tet()].v[bb->outer.facet()];
     if (x == kGhost || conflict_with(fl.t[1], x)) return false;
   }
   // The facets (v, e, c) for e in {e0, e1} and c in {a, b}: the cone
@@ -443,7 +443,7 @@ bool Triangulation::plan_flip23(VertexId v, size_t edge_index, Flip23& fl) const
     const VertexId c = side == 0 ? a : b;
     for (int k = 0; k < 2; ++k) {
       const VertexId e = k == 0 ? e0 : e1;
-      const uint64_t key = e < c ? (uint64_t(e) << 32 | c) : (uint64_t(c) << 32 | e);
+      const uint64_t key = edge_key(e, c);
       auto it = std::lower_bound(edges.begin(), edges.end(), std::make_pair(key, uint32_t(0)));
       if (it == edges.end() || it->first != key || it + 1 == edges.end() || (it + 1)->first != key)
         return false;
@@ -464,16 +464,16 @@ void Triangulation::apply_flip23(const Flip23& fl) {
   // by t1 and t2, its packed neighbour slot.
   struct Outer {
     VertexId k[3];
-    uint32_t slot;
+    FacetSlot slot;
   };
   Outer outer[6];
   int n = 0;
   for (TetId t : {t1, t2})
     for (int f = 0; f < 4; ++f) {
-      const uint32_t slot = tets_[8 * t + 4 + f];
-      if ((slot >> 2) == t1 || (slot >> 2) == t2) continue;  // the flipped facet
+      const FacetSlot slot = records_[t].adj[f];
+      if (slot.tet() == t1 || slot.tet() == t2) continue;  // the flipped facet
       Outer& o = outer[n++];
-      for (int j = 0; j < 3; ++j) o.k[j] = tets_[8 * t + kFacet[f][j]];
+      for (int j = 0; j < 3; ++j) o.k[j] = records_[t].v[kFacet[f][j]];
       std::sort(o.k, o.k + 3);
       o.slot = slot;
     }
@@ -482,20 +482,20 @@ void Triangulation::apply_flip23(const Flip23& fl) {
   created_.push_back(t3);
   const TetId slots[3] = {t1, t3, t2};  // (a, b, v, e0), (a, b, e0, e1), (a, b, e1, v)
   for (int k = 0; k < 3; ++k) {
-    std::memcpy(&tets_[8 * slots[k]], fl.t[k], sizeof fl.t[k]);
+    std::memcpy(records_[slots[k]].v, fl.t[k], sizeof fl.t[k]);
     for (int j = 0; j < 4; ++j) vertex_tet_[fl.t[k][j]] = slots[k];
   }
   for (int k = 0; k < 3; ++k) {
     const TetId t = slots[k];
     for (int f = 0; f < 4; ++f) {
       VertexId key[3];
-      for (int j = 0; j < 3; ++j) key[j] = tets_[8 * t + kFacet[f][j]];
+      for (int j = 0; j < 3; ++j) key[j] = records_[t].v[kFacet[f][j]];
       std::sort(key, key + 3);
       bool done = false;
       for (int m = 0; m < 6 && !done; ++m)
         if (outer[m].k[0] == key[0] && outer[m].k[1] == key[1] && outer[m].k[2] == key[2]) {
-          tets_[8 * t + 4 + f] = outer[m].slot;
-          tets_[slot_index(outer[m].slot)] = 4 * t + uint32_t(f);
+          records_[t].adj[f] = outer[m].slot;
+          adj_at(outer[m].slot) = FacetSlot(t, f);
           done = true;
         }
       // Otherwise a facet between two of the new tetrahedra: (a, b, e0)
@@ -506,10 +506,10 @@ void Triangulation::apply_flip23(const Flip23& fl) {
         const TetId u = slots[k2];
         for (int g = 0; g < 4 && !done; ++g) {
           VertexId key2[3];
-          for (int j = 0; j < 3; ++j) key2[j] = tets_[8 * u + kFacet[g][j]];
+          for (int j = 0; j < 3; ++j) key2[j] = records_[u].v[kFacet[g][j]];
           std::sort(key2, key2 + 3);
           if (key2[0] == key[0] && key2[1] == key[1] && key2[2] == key[2]) {
-            tets_[8 * t + 4 + f] = 4 * u + uint32_t(g);
+            records_[t].adj[f] = FacetSlot(u, g);
             done = true;
           }
         }
@@ -529,7 +529,7 @@ bool Triangulation::move_in_place(VertexId v, const Vec3& p, double w) {
   const Placement old = place(v, p, w);
   bool ok = true;
   for (TetId t : S.star) {
-    const VertexId* q = &tets_[8 * t];
+    const VertexId* q = records_[t].v;
     if (orient3d(points_[q[0]], points_[q[1]], points_[q[2]], points_[q[3]]) <= 0) {
       ok = false;
       break;
@@ -540,7 +540,7 @@ bool Triangulation::move_in_place(VertexId v, const Vec3& p, double w) {
     const int iv = index_of(t, v);
     for (int f = 0; f < 4 && ok; ++f) {
       const TetId n = neighbor(t, f);
-      const VertexId x = tets_[8 * n + mirror_index(t, f)];
+      const VertexId x = records_[n].v[mirror_index(t, f)];
       if (f == iv) {
         ok = !conflict(n, v);  // the facet opposite v: v against the outer tetrahedron
       } else if (t < n) {      // a facet through v, shared by two star tetrahedra

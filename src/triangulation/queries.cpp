@@ -20,7 +20,7 @@ void Triangulation::incident_tets(VertexId v, std::vector<TetId>& out) const {
   for (size_t q = first; q < out.size(); ++q) {
     const TetId t = out[q];
     for (int f = 0; f < 4; ++f) {
-      if (tets_[8 * t + f] == v) continue;  // the facet opposite v does not contain it
+      if (records_[t].v[f] == v) continue;  // the facet opposite v does not contain it
       const TetId n = neighbor(t, f);
       if (mark_[n] == kIn) continue;
       mark_[n] = kIn;
@@ -36,7 +36,7 @@ void Triangulation::adjacent_vertices(VertexId v, std::vector<VertexId>& out) co
   const size_t first = out.size();
   for (TetId t : star)
     for (int i = 0; i < 4; ++i) {
-      const VertexId u = tets_[8 * t + i];
+      const VertexId u = records_[t].v[i];
       if (u != v) out.push_back(u);
     }
   std::sort(out.begin() + long(first), out.end());
@@ -101,7 +101,7 @@ bool Triangulation::find_facet(VertexId a, VertexId b, VertexId c, TetId& t, int
 // Duals
 
 Vec3 Triangulation::dual(TetId t) const {
-  const VertexId* tv = &tets_[8 * t];
+  const VertexId* tv = records_[t].v;
   const auto z =
       geometry::weighted_circumcenter(points_[tv[0]], weight(tv[0]), points_[tv[1]], weight(tv[1]),
                                       points_[tv[2]], weight(tv[2]), points_[tv[3]], weight(tv[3]));
@@ -111,7 +111,7 @@ Vec3 Triangulation::dual(TetId t) const {
 
 DualOfFacet Triangulation::dual(TetId t, int f) const {
   TetId n = neighbor(t, f);
-  if (tets_[8 * t + f] == kGhost || (is_infinite(t) && is_infinite(n)))
+  if (records_[t].v[f] == kGhost || (is_infinite(t) && is_infinite(n)))
     throw InputError("triangulation: dual of an infinite facet");
   if (is_infinite(t)) {
     const int g = mirror_index(t, f);
@@ -125,7 +125,7 @@ DualOfFacet Triangulation::dual(TetId t, int f) const {
     d.target_or_direction = dual(n);
     return d;
   }
-  const VertexId* tv = &tets_[8 * t];
+  const VertexId* tv = records_[t].v;
   const Vec3& a = points_[tv[kFacet[f][0]]];
   const Vec3& b = points_[tv[kFacet[f][1]]];
   const Vec3& c = points_[tv[kFacet[f][2]]];

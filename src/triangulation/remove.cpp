@@ -39,7 +39,7 @@ void Triangulation::remove_impl(VertexId v) {
   S.link.clear();
   for (TetId t : S.star)
     for (int i = 0; i < 4; ++i) {
-      const VertexId u = tets_[8 * t + i];
+      const VertexId u = records_[t].v[i];
       if (u != v && u != kGhost) S.link.push_back(u);
     }
   std::sort(S.link.begin(), S.link.end());
@@ -65,7 +65,7 @@ void Triangulation::remove_impl(VertexId v) {
       const TetId o = neighbor(t, index_of(t, v));
       if (is_infinite(o)) continue;
       for (int i = 0; i < 4 && extra == kNoVertex; ++i) {
-        const VertexId u = tets_[8 * o + i];
+        const VertexId u = records_[o].v[i];
         if (!std::binary_search(S.link.begin(), S.link.end(), u)) extra = u;
       }
       if (extra != kNoVertex) break;
@@ -95,13 +95,12 @@ void Triangulation::remove_impl(VertexId v) {
   // same cyclic order: v is on the positive side of the hole facet, and so is
   // the apex of the sub tetrahedron on the hole's side).
   const size_t sub_cap = sub.tet_capacity();
-  std::vector<uint32_t>& wall = S.wall;  // sub slot -> outer main slot
-  wall.assign(4 * sub_cap, kNoTet);
-  using FacetKey = Scratch::FacetKey;
-  std::vector<FacetKey>& table = S.facets;  // k: sorted ids; slot: index in S.star
+  std::vector<FacetSlot>& wall = S.wall;  // sub slot -> outer main slot, or none
+  wall.assign(4 * sub_cap, FacetSlot());
+  std::vector<Scratch::HoleFacet>& table = S.facets;
   size_t cap = 16;
   while (cap < 2 * S.star.size()) cap *= 2;
-  table.assign(cap, FacetKey{{kNoVertex, kNoVertex, kNoVertex}, kNoTet});
+  table.assign(cap, Scratch::HoleFacet{{kNoVertex, kNoVertex, kNoVertex}, kNoTet});
   auto hash = [&](const std::array<VertexId, 3>& k) {
     return size_t((uint64_t(k[0]) * 0x9E3779B97F4A7C15ull ^ uint64_t(k[1]) * 0xC2B2AE3D27D4EB4Full ^
                    uint64_t(k[2]) * 0x165667B19E3779F9ull) >>
@@ -112,10 +111,10 @@ void Triangulation::remove_impl(VertexId v) {
     const TetId t = S.star[i];
     const int f = index_of(t, v);
     std::array<VertexId, 3> k;
-    for (int j = 0; j < 3; ++j) k[j] = tets_[8 * t + kFacet[f][j]];
+    for (int j = 0; j < 3; ++j) k[j] = records_[t].v[kFacet[f][j]];
     std::sort(k.begin(), k.end());
     size_t h = hash(k);
-    while (table[h].slot != kNoTet) h = (h + 1) & (cap - 1);
+    while (table[h].star_index != kNoTet) h = (h + 1) & (cap - 1);
     table[h] = {k, uint32_t(i)};
   }
   std::vector<TetId>& seeds = S.seeds;
@@ -132,14 +131,14 @@ void Triangulation::remove_impl(VertexId v) {
       for (int j = 0; j < 3; ++j) sv[j] = to_main(sub.vertex(st, kFacet[sf][j]));
       std::array<VertexId, 3> k = {sv[0], sv[1], sv[2]};
       std::sort(k.begin(), k.end());
-      for (size_t h = hash(k); table[h].slot != kNoTet; h = (h + 1) & (cap - 1)) {
+      for (size_t h = hash(k); table[h].star_index != kNoTet; h = (h + 1) & (cap - 1)) {
         if (table[h].k[0] != k[0] || table[h].k[1] != k[1] || table[h].k[2] != k[2]) continue;
-        const TetId t = S.star[table[h].slot];
+        const TetId t = S.star[table[h].star_index];
         const int f = index_of(t, v);
         VertexId fv[3];
-        for (int j = 0; j < 3; ++j) fv[j] = tets_[8 * t + kFacet[f][j]];
+        for (int j = 0; j < 3; ++j) fv[j] = records_[t].v[kFacet[f][j]];
         if (same_cyclic_order(fv, sv)) {
-          wall[4 * st + sf] = tets_[8 * t + 4 + f];
+          wall[FacetSlot(st, sf).index()] = records_[t].adj[f];
           seeds.push_back(st);
           ++matched;
         }
@@ -163,7 +162,7 @@ void Triangulation::remove_impl(VertexId v) {
   for (size_t q = 0; q < inside.size(); ++q) {
     const TetId s = inside[q];
     for (int f = 0; f < 4; ++f) {
-      if (wall[4 * s + f] != kNoTet) continue;
+      if (!wall[FacetSlot(s, f).index()].is_none()) continue;
       const TetId n = sub.neighbor(s, f);
       if (!seen[n]) {
         seen[n] = 1;
@@ -180,7 +179,7 @@ void Triangulation::remove_impl(VertexId v) {
   main_of.assign(sub_cap, kNoTet);
   for (TetId t : S.star) {
     if (is_infinite(t)) --n_infinite_tets_;
-    tets_[8 * t] = kDeadMark;
+    records_[t].v[0] = kDeadMark;
     free_tets_.push_back(t);
     --n_tets_;
   }
@@ -197,7 +196,7 @@ void Triangulation::remove_impl(VertexId v) {
     bool infinite = false;
     for (int i = 0; i < 4; ++i) {
       const VertexId u = to_main(sub.vertex(s, i));
-      tets_[8 * t + i] = u;
+      records_[t].v[i] = u;
       if (u == kGhost)
         infinite = true;
       else
@@ -205,12 +204,12 @@ void Triangulation::remove_impl(VertexId v) {
     }
     n_infinite_tets_ += infinite;
     for (int f = 0; f < 4; ++f) {
-      const uint32_t outer = wall[4 * s + f];
-      if (outer != kNoTet) {
-        tets_[8 * t + 4 + f] = outer;
-        tets_[slot_index(outer)] = 4 * t + uint32_t(f);
+      const FacetSlot outer = wall[FacetSlot(s, f).index()];
+      if (!outer.is_none()) {
+        records_[t].adj[f] = outer;
+        adj_at(outer) = FacetSlot(t, f);
       } else {
-        tets_[8 * t + 4 + f] = 4 * main_of[sub.neighbor(s, f)] + uint32_t(sub.mirror_index(s, f));
+        records_[t].adj[f] = FacetSlot(main_of[sub.neighbor(s, f)], sub.mirror_index(s, f));
       }
     }
   }

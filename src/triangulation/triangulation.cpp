@@ -25,7 +25,7 @@ Triangulation::Triangulation(const Triangulation& o)
       weights_(o.weights_),
       vertex_tet_(o.vertex_tet_),
       vstate_(o.vstate_),
-      tets_(o.tets_),
+      records_(o.records_),
       free_tets_(o.free_tets_),
       mark_(o.mark_),
       n_slots_(o.n_slots_),
@@ -55,7 +55,7 @@ void Triangulation::clear() {
   weights_.clear();
   vertex_tet_.clear();
   vstate_.clear();
-  // tets_ and mark_ keep their size too: slots from 0 up are handed out
+  // records_ and mark_ keep their size too: slots from 0 up are handed out
   // again by new_tet, whose callers write every word (growing them anew
   // filled a 1024-slot chunk per removal).
   free_tets_.clear();
@@ -82,7 +82,7 @@ void Triangulation::reserve(size_t n) {
   // About 6.5 tetrahedra per vertex for random points; reserved pages that are
   // never touched cost no memory.
   const size_t nt = n * 7 + 64;
-  tets_.reserve(8 * nt);
+  records_.reserve(nt);
   mark_.reserve(nt);
 }
 
@@ -92,12 +92,12 @@ void Triangulation::reserve(size_t n) {
 size_t Triangulation::memory_bytes() const {
   return points_.capacity() * sizeof(Vec3) + weights_.capacity() * sizeof(double) +
          vertex_tet_.capacity() * sizeof(TetId) + vstate_.capacity() +
-         tets_.capacity() * sizeof(uint32_t) + mark_.capacity() +
+         records_.capacity() * sizeof(TetRecord) + mark_.capacity() +
          free_tets_.capacity() * sizeof(TetId);
 }
 
 int Triangulation::index_of(TetId t, VertexId v) const {
-  const VertexId* tv = &tets_[8 * t];
+  const VertexId* tv = records_[t].v;
   for (int i = 0; i < 4; ++i)
     if (tv[i] == v) return i;
   return -1;
@@ -181,14 +181,17 @@ TetId Triangulation::new_tet() {
     free_tets_.pop_back();
   } else {
     t = n_slots_;
-    if (8 * size_t(t) == tets_.size()) {
+    if (t == records_.size()) {
       // Grow by a chunk: per-tetrahedron resizes cost more than the rest of the
       // loop's bookkeeping, while a chunk of 1/32 touches little memory that
       // is not used soon (capacity reserved but untouched costs no RSS).
       if (t >= kNoTet / 4 - 1)
         throw LimitError("triangulation: too many tetrahedra for 32-bit ids");
       const size_t cap = std::min<size_t>(size_t(t) + std::max<size_t>(1024, t / 32), kNoTet / 4);
-      tets_.resize(8 * cap, kDeadMark);
+      // Every word of a free slot holds kDeadMark.
+      constexpr FacetSlot dead = FacetSlot::from_packed(kDeadMark);
+      records_.resize(
+          cap, TetRecord{{kDeadMark, kDeadMark, kDeadMark, kDeadMark}, {dead, dead, dead, dead}});
       mark_.resize(cap, 0);
     } else {
       mark_[t] = 0;  // a slot used before the last clear()
@@ -201,7 +204,7 @@ TetId Triangulation::new_tet() {
 
 void Triangulation::kill_tet(TetId t) {
   if (is_infinite(t)) --n_infinite_tets_;
-  tets_[8 * t] = kDeadMark;
+  records_[t].v[0] = kDeadMark;
   free_tets_.push_back(t);
   --n_tets_;
 }
@@ -210,16 +213,16 @@ void Triangulation::build_initial_tet(VertexId a, VertexId b, VertexId c, Vertex
   if (orient3d(points_[a], points_[b], points_[c], points_[d]) < 0) std::swap(c, d);
   const TetId t = new_tet();
   const VertexId tv[4] = {a, b, c, d};
-  for (int i = 0; i < 4; ++i) tets_[8 * t + i] = tv[i];
+  for (int i = 0; i < 4; ++i) records_[t].v[i] = tv[i];
   TetId inf[4];
   for (int f = 0; f < 4; ++f) {
     // Infinite tetrahedron on facet f: (F1, F0, F2, ghost) is positive in the limit.
     const TetId u = new_tet();
     inf[f] = u;
-    tets_[8 * u + 0] = tv[kFacet[f][1]];
-    tets_[8 * u + 1] = tv[kFacet[f][0]];
-    tets_[8 * u + 2] = tv[kFacet[f][2]];
-    tets_[8 * u + 3] = kGhost;
+    records_[u].v[0] = tv[kFacet[f][1]];
+    records_[u].v[1] = tv[kFacet[f][0]];
+    records_[u].v[2] = tv[kFacet[f][2]];
+    records_[u].v[3] = kGhost;
     set_adj(t, f, u, 3);
   }
   n_infinite_tets_ += 4;
@@ -227,7 +230,7 @@ void Triangulation::build_initial_tet(VertexId a, VertexId b, VertexId c, Vertex
   for (int f = 0; f < 4; ++f)
     for (int i = 0; i < 3; ++i) {
       const TetId u = inf[f];
-      const VertexId e0 = tets_[8 * u + (i + 1) % 3], e1 = tets_[8 * u + (i + 2) % 3];
+      const VertexId e0 = records_[u].v[(i + 1) % 3], e1 = records_[u].v[(i + 2) % 3];
       for (int g = 0; g < 4; ++g) {
         if (g == f) continue;
         const TetId w = inf[g];

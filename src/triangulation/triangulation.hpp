@@ -3,7 +3,7 @@
 // and the optimizers build on it).
 //
 // Storage is flat and index based (DESIGN.md): per tetrahedron four vertex ids
-// and four neighbour slots packed as 4*tet + facet; per vertex its point,
+// and four neighbour slots packed as 4*tet + facet (FacetSlot); per vertex its point,
 // weight and one incident tetrahedron. A ghost vertex (kGhost) stands for
 // infinity: every facet of the convex hull is the base of one infinite
 // tetrahedron whose fourth vertex is the ghost, so every facet has exactly two
@@ -46,6 +46,29 @@ using TetId = uint32_t;
 inline constexpr VertexId kGhost = std::numeric_limits<VertexId>::max();
 inline constexpr VertexId kNoVertex = kGhost - 1;
 inline constexpr TetId kNoTet = std::numeric_limits<TetId>::max();
+
+// A facet of a tetrahedron in one 32-bit word, 4*tet + facet: how each
+// tetrahedron record names the neighbour across its facet f (that
+// neighbour's id and the index of the shared facet in it), and an index into
+// per-facet arrays of 4 entries per tetrahedron slot. Tetrahedron ids stay
+// below kMaxTets, so a packed slot never reaches kNone.
+struct FacetSlot {
+  static constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+  uint32_t packed = kNone;
+
+  constexpr FacetSlot() = default;  // none
+  constexpr FacetSlot(TetId t, int f) : packed(4 * t + uint32_t(f)) {}
+  static constexpr FacetSlot from_packed(uint32_t p) {
+    FacetSlot s;
+    s.packed = p;
+    return s;
+  }
+  constexpr TetId tet() const { return packed >> 2; }
+  constexpr int facet() const { return int(packed & 3); }
+  constexpr bool is_none() const { return packed == kNone; }
+  constexpr size_t index() const { return packed; }  // 4*tet + facet, as an array index
+  friend constexpr bool operator==(FacetSlot, FacetSlot) = default;
+};
 
 // Vertices of facet f (opposite vertex f), ordered so that vertex f lies on
 // their positive side: orient3d(p[kFacet[f][0]], p[kFacet[f][1]], p[kFacet[f][2]], p[f]) > 0.
@@ -200,13 +223,15 @@ class Triangulation {
   TetId incident_tet(VertexId v) const { return vertex_tet_[v]; }
 
   // --- tetrahedra ---------------------------------------------------------
-  bool is_tet(TetId t) const { return t < tet_capacity() && tets_[8 * t] != kDeadMark; }
-  VertexId vertex(TetId t, int i) const { return tets_[8 * t + i]; }
-  const VertexId* vertices(TetId t) const { return &tets_[8 * t]; }
-  TetId neighbor(TetId t, int f) const { return tets_[8 * t + 4 + f] >> 2; }
-  int mirror_index(TetId t, int f) const { return int(tets_[8 * t + 4 + f] & 3); }
+  bool is_tet(TetId t) const { return t < tet_capacity() && records_[t].v[0] != kDeadMark; }
+  VertexId vertex(TetId t, int i) const { return records_[t].v[i]; }
+  const VertexId* vertices(TetId t) const { return records_[t].v; }
+  TetId neighbor(TetId t, int f) const { return records_[t].adj[f].tet(); }
+  int mirror_index(TetId t, int f) const { return records_[t].adj[f].facet(); }
+  // The neighbour across facet f and the shared facet's index there, in one word.
+  FacetSlot neighbor_slot(TetId t, int f) const { return records_[t].adj[f]; }
   bool is_infinite(TetId t) const {
-    const VertexId* v = &tets_[8 * t];
+    const VertexId* v = records_[t].v;
     return (v[0] == kGhost) | (v[1] == kGhost) | (v[2] == kGhost) | (v[3] == kGhost);
   }
   int index_of(TetId t, VertexId v) const;  // position of v in t, or -1
@@ -217,7 +242,7 @@ class Triangulation {
   void for_each_tet(F&& f) const {
     const TetId n = TetId(tet_capacity());
     for (TetId t = 0; t < n; ++t)
-      if (tets_[8 * t] != kDeadMark) f(t);
+      if (records_[t].v[0] != kDeadMark) f(t);
   }
   template <class F>
   void for_each_finite_tet(F&& f) const {
@@ -296,11 +321,11 @@ class Triangulation {
   template <bool kWeighted>
   InsertResult insert_vertex_impl(VertexId v, TetId hint, const CavityFilter* accept);
   bool conflict(TetId t, VertexId v) const { return conflict(t, points_[v], weight(v), v); }
-  // Index in tets_ of the neighbour field named by a packed slot 4*t + f.
-  static size_t slot_index(uint32_t slot) { return size_t(slot >> 2) * 8 + 4 + (slot & 3); }
+  // The neighbour field that a slot names: across facet s.facet() of s.tet().
+  FacetSlot& adj_at(FacetSlot s) { return records_[s.tet()].adj[s.facet()]; }
   void set_adj(TetId t, int f, TetId u, int g) {
-    tets_[8 * t + 4 + f] = 4 * u + uint32_t(g);
-    tets_[8 * u + 4 + g] = 4 * t + uint32_t(f);
+    records_[t].adj[f] = FacetSlot(u, g);
+    records_[u].adj[g] = FacetSlot(t, f);
   }
   void remove_impl(VertexId v);
   void restore_removed(VertexId v);  // see move(): a refused general move
@@ -333,9 +358,14 @@ class Triangulation {
   Array<VertexState> vstate_;
   // tetrahedra
   // Per tetrahedron one 32-byte record, so that a visit touches one cache
-  // line: [8t .. 8t+3] its vertices (the first is kDeadMark when the slot is
-  // free), [8t+4 .. 8t+7] its neighbours packed as 4*neighbour + mirror facet.
-  Array<uint32_t> tets_;
+  // line. Indexing an array of records keeps the address arithmetic in
+  // size_t: a hand-made 8*t in 32 bits would wrap at 2^29 tetrahedra.
+  struct TetRecord {
+    VertexId v[4];     // its vertices; v[0] is kDeadMark when the slot is free
+    FacetSlot adj[4];  // adj[f]: the neighbour across facet f, and the facet's index there
+  };
+  static_assert(sizeof(TetRecord) == 32);
+  Array<TetRecord> records_;
   std::vector<TetId> free_tets_;  // dead slots to reuse
   // Per tetrahedron visit mark, 0 between operations: each operation clears
   // the marks it set (they are in cache then). One byte rather than a 32-bit

@@ -23,6 +23,11 @@ inline constexpr int8_t kOther[4][3][3] = {{{1, 2, 3}, {2, 1, 3}, {3, 1, 2}},
                                            {{0, 1, 3}, {1, 0, 3}, {3, 0, 1}},
                                            {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}}};
 
+// The key of the edge (a, b) in hash tables: the two ids, smaller first.
+inline uint64_t edge_key(VertexId a, VertexId b) {
+  return a < b ? (uint64_t(a) << 32 | b) : (uint64_t(b) << 32 | a);
+}
+
 // True when b lists a's three (distinct) values in the same cyclic order.
 inline bool same_cyclic_order(const VertexId a[3], const VertexId b[3]) {
   int k = 0;
@@ -33,15 +38,14 @@ inline bool same_cyclic_order(const VertexId a[3], const VertexId b[3]) {
 // Reusable buffers: nothing in the insertion loop allocates once they are warm.
 struct Triangulation::Scratch {
   struct Boundary {
-    VertexId v[4];   // vertices of the new tetrahedron
-    uint32_t outer;  // packed neighbour slot across the boundary facet
-    uint8_t f;       // position of the new vertex in v
+    VertexId v[4];    // vertices of the new tetrahedron
+    FacetSlot outer;  // the neighbour slot across the boundary facet
+    uint8_t f;        // position of the new vertex in v
   };
-  std::vector<TetId> stack;
   std::vector<Boundary> boundary;
   // The cone tetrahedron over facet f of a cavity tetrahedron (vertices tv),
   // with v in place of vertex f, and the outer slot across that facet.
-  void add_boundary(const VertexId* tv, int f, VertexId v, uint32_t outer) {
+  void add_boundary(const VertexId* tv, int f, VertexId v, FacetSlot outer) {
     Boundary b;
     std::memcpy(b.v, tv, sizeof b.v);
     b.v[f] = v;
@@ -53,7 +57,7 @@ struct Triangulation::Scratch {
   // facet slot; entries are live when their stamp matches.
   struct EdgeSlot {
     uint64_t key;
-    uint32_t value;
+    FacetSlot value;
     uint32_t stamp;
   };
   std::vector<EdgeSlot> edges;
@@ -63,10 +67,9 @@ struct Triangulation::Scratch {
   std::vector<VertexId> cavity_vertices;
 
   // removal
-  struct FacetKey {
+  struct HoleFacet {
     std::array<VertexId, 3> k;  // sorted vertex ids
-    uint32_t slot;              // packed 4*tet + facet
-    bool operator<(const FacetKey& o) const { return k < o.k; }
+    uint32_t star_index;        // its tetrahedron's index in star; kNoTet: empty entry
   };
   std::vector<TetId> star, seeds, inside, main_of;
   // move
@@ -77,7 +80,7 @@ struct Triangulation::Scratch {
   // its 8 words).
   struct Record {
     TetId slot;
-    uint32_t w[8];
+    TetRecord rec;
   };
   std::vector<Record> journal;
   VertexId journal_v = kNoVertex;
@@ -86,40 +89,53 @@ struct Triangulation::Scratch {
   bool journal_valid = false, journal_insert = false;
   // A move's insertion step refuses to hide vertices (MoveHiding::refuse).
   bool refuse_hiding = false;
-  std::vector<FacetKey> journal_keys;
+  // A restored facet by its sorted vertex ids; FacetSlot(journal index, facet).
+  struct JournalFacet {
+    std::array<VertexId, 3> k;
+    FacetSlot slot;
+    bool operator<(const JournalFacet& o) const { return k < o.k; }
+  };
+  std::vector<JournalFacet> journal_keys;
   std::vector<VertexId> recone_vertices;
   std::vector<VertexId> link;
-  std::vector<FacetKey> facets;
-  std::vector<uint32_t> wall;
+  std::vector<HoleFacet> facets;
+  std::vector<FacetSlot> wall;
   std::vector<uint8_t> seen;
   std::unique_ptr<Triangulation> sub;
 
-  void reset_edges(size_t n_edges) {
+  // The edge table for one star, with its slots, mask and stamp held in
+  // registers: the star's stores into the records cannot be seen to alias them.
+  struct EdgeTable {
+    EdgeSlot* slots;
+    size_t mask;
+    uint32_t stamp;
+    // Returns the value stored under key, or inserts value and returns none.
+    FacetSlot match(uint64_t key, FacetSlot value) const {
+      for (size_t h = size_t((key * 0x9E3779B97F4A7C15ull) >> 40) & mask;; h = (h + 1) & mask) {
+        EdgeSlot& s = slots[h];
+        if (s.stamp != stamp) {
+          s = EdgeSlot{key, value, stamp};
+          return FacetSlot();
+        }
+        // Each edge is shared by exactly two new facets, so a matched entry is
+        // never looked up again; it stays (emptying it would cut probe chains).
+        if (s.key == key) return s.value;
+      }
+    }
+  };
+  // An empty table for about n_edges edges.
+  EdgeTable reset_edges(size_t n_edges) {
     size_t cap = 64;
     while (cap < 2 * n_edges) cap *= 2;
     if (edges.size() < cap) {
-      edges.assign(cap, EdgeSlot{0, 0, 0});
+      edges.assign(cap, EdgeSlot{0, FacetSlot(), 0});
       edge_stamp = 0;
     }
     if (++edge_stamp == 0) {
       for (auto& e : edges) e.stamp = 0;
       edge_stamp = 1;
     }
-  }
-  // Returns the value stored under key, or inserts value and returns kNoTet.
-  uint32_t match_edge(uint64_t key, uint32_t value) {
-    const size_t mask = edges.size() - 1;
-    size_t h = size_t((key * 0x9E3779B97F4A7C15ull) >> 40) & mask;
-    for (;; h = (h + 1) & mask) {
-      EdgeSlot& s = edges[h];
-      if (s.stamp != edge_stamp) {
-        s = EdgeSlot{key, value, edge_stamp};
-        return kNoTet;
-      }
-      // Each edge is shared by exactly two new facets, so a matched entry is
-      // never looked up again; it stays (emptying it would cut probe chains).
-      if (s.key == key) return s.value;
-    }
+    return {edges.data(), edges.size() - 1, edge_stamp};
   }
 };
 
@@ -128,7 +144,7 @@ struct Triangulation::Scratch {
 template <bool kWeighted>
 [[gnu::always_inline]] inline bool Triangulation::conflict_impl(TetId t, const Vec3& p, double wp,
                                                                 VertexId key) const {
-  const VertexId* tv = &tets_[8 * t];
+  const VertexId* tv = records_[t].v;
   if ((tv[0] == kGhost) | (tv[1] == kGhost) | (tv[2] == kGhost) | (tv[3] == kGhost)) [[unlikely]]
     return conflict_infinite(t, p, wp, key);
   const Vec3 &a = points_[tv[0]], &b = points_[tv[1]], &c = points_[tv[2]], &d = points_[tv[3]];

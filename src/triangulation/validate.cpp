@@ -18,9 +18,9 @@ ValidityReport Triangulation::validate() const {
   if (dimension_ < 3) return {};
   size_t live = 0, infinite = 0;
   for (TetId t = 0; t < tet_capacity(); ++t) {
-    if (tets_[8 * t] == kDeadMark) continue;
+    if (records_[t].v[0] == kDeadMark) continue;
     ++live;
-    const VertexId* tv = &tets_[8 * t];
+    const VertexId* tv = records_[t].v;
     const std::string name = "tetrahedron " + std::to_string(t);
     int ghosts = 0;
     for (int i = 0; i < 4; ++i) {
@@ -40,7 +40,7 @@ ValidityReport Triangulation::validate() const {
     for (int f = 0; f < 4; ++f) {
       const TetId n = neighbor(t, f);
       const int g = mirror_index(t, f);
-      if (n >= tet_capacity() || tets_[8 * n] == kDeadMark)
+      if (n >= tet_capacity() || records_[n].v[0] == kDeadMark)
         return fail(name + " has a dead neighbour across facet " + std::to_string(f));
       if (neighbor(n, g) != t || mirror_index(n, g) != f)
         return fail(name + " and its neighbour " + std::to_string(n) + " disagree");
@@ -76,7 +76,7 @@ ValidityReport Triangulation::validate() const {
     if (vstate_[v] != VertexState::active) continue;
     ++active;
     const TetId t = vertex_tet_[v];
-    if (t == kNoTet || t >= tet_capacity() || tets_[8 * t] == kDeadMark || index_of(t, v) < 0)
+    if (t == kNoTet || t >= tet_capacity() || records_[t].v[0] == kDeadMark || index_of(t, v) < 0)
       return fail("vertex " + std::to_string(v) + " has a wrong incident tetrahedron");
   }
   if (active != n_active_vertices_) return fail("vertex count is wrong");

@@ -23,8 +23,10 @@ namespace tessa::triangulation {
 struct TriangulationTestAccess {
   static auto& points(Triangulation& t) { return t.points_; }
   // Vertex i and neighbour slot f of tetrahedron c.
-  static uint32_t& vertex(Triangulation& t, TetId c, int i) { return t.tets_[8 * c + i]; }
-  static uint32_t& neighbor(Triangulation& t, TetId c, int f) { return t.tets_[8 * c + 4 + f]; }
+  static uint32_t& vertex(Triangulation& t, TetId c, int i) { return t.records_[c].v[i]; }
+  static uint32_t& neighbor(Triangulation& t, TetId c, int f) {
+    return t.records_[c].adj[f].packed;
+  }
 };
 
 namespace {
