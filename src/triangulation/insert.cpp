@@ -87,6 +87,7 @@ std::vector<VertexId> Triangulation::insert_bulk(std::span<const Vec3> pts,
     throw InputError("triangulation: " + std::to_string(ws.size()) + " weights for " +
                      std::to_string(pts.size()) + " points");
   for (size_t i = 0; i < pts.size(); ++i) check_input(pts[i], ws.empty() ? 0.0 : ws[i], i);
+  check_vertex_count(points_.size() + pts.size());  // before any vertex is made
   reserve(points_.size() + pts.size());
   const std::vector<uint32_t> order = brio_order(pts, seed);
   // Vertex k of this call is input point order[k] (spatial ids: the points

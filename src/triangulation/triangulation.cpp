@@ -104,7 +104,18 @@ int Triangulation::index_of(TetId t, VertexId v) const {
 }
 
 // ---------------------------------------------------------------------------
-// Input
+// Id limits and input
+
+size_t grown_tet_capacity(size_t slots) {
+  if (slots >= kMaxTets)
+    throw LimitError("triangulation: too many tetrahedra for 32-bit ids (at most 2^30 - 1)");
+  return std::min(slots + std::max<size_t>(1024, slots / 32), kMaxTets);
+}
+
+void check_vertex_count(size_t n) {
+  if (n > kMaxVertices)
+    throw LimitError("triangulation: too many vertices for 32-bit ids (at most 2^32 - 3)");
+}
 
 void Triangulation::check_input(const Vec3& p, double w, size_t index) const {
   if (geometry::in_supported_range(p, w)) return;
@@ -119,8 +130,7 @@ void Triangulation::check_input(const Vec3& p, double w, size_t index) const {
 }
 
 VertexId Triangulation::new_vertex(const Vec3& p, double w) {
-  if (points_.size() >= size_t(kDeadMark) - 1)
-    throw LimitError("triangulation: too many vertices for 32-bit ids");
+  check_vertex_count(points_.size() + 1);
   const VertexId v = VertexId(points_.size());
   if (w != 0.0 && !weighted_) {
     weighted_ = true;
@@ -185,9 +195,7 @@ TetId Triangulation::new_tet() {
       // Grow by a chunk: per-tetrahedron resizes cost more than the rest of the
       // loop's bookkeeping, while a chunk of 1/32 touches little memory that
       // is not used soon (capacity reserved but untouched costs no RSS).
-      if (t >= kNoTet / 4 - 1)
-        throw LimitError("triangulation: too many tetrahedra for 32-bit ids");
-      const size_t cap = std::min<size_t>(size_t(t) + std::max<size_t>(1024, t / 32), kNoTet / 4);
+      const size_t cap = grown_tet_capacity(t);
       // Every word of a free slot holds kDeadMark.
       constexpr FacetSlot dead = FacetSlot::from_packed(kDeadMark);
       records_.resize(

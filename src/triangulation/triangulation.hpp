@@ -47,6 +47,19 @@ inline constexpr VertexId kGhost = std::numeric_limits<VertexId>::max();
 inline constexpr VertexId kNoVertex = kGhost - 1;
 inline constexpr TetId kNoTet = std::numeric_limits<TetId>::max();
 
+// Limits of the 32-bit ids. Tetrahedron ids stay below kMaxTets, so that a
+// FacetSlot (4*tet + facet in 32 bits) never reaches FacetSlot::kNone; vertex
+// ids stay below kMaxVertices, where the reserved values begin (a free slot's
+// mark, kNoVertex, kGhost). Going past either throws LimitError.
+inline constexpr size_t kMaxTets = (size_t(1) << 30) - 1;
+inline constexpr size_t kMaxVertices = size_t(kNoVertex) - 1;
+// The tetrahedron capacity to grow to when all `slots` slots are in use: a
+// chunk of 1/32 more (at least 1024), never past kMaxTets. Throws LimitError
+// when `slots` is kMaxTets already.
+size_t grown_tet_capacity(size_t slots);
+// Throws LimitError unless n vertex ids (0 .. n-1) are all below kMaxVertices.
+void check_vertex_count(size_t n);
+
 // A facet of a tetrahedron in one 32-bit word, 4*tet + facet: how each
 // tetrahedron record names the neighbour across its facet f (that
 // neighbour's id and the index of the shared facet in it), and an index into
@@ -69,6 +82,7 @@ struct FacetSlot {
   constexpr size_t index() const { return packed; }  // 4*tet + facet, as an array index
   friend constexpr bool operator==(FacetSlot, FacetSlot) = default;
 };
+static_assert(FacetSlot(TetId(kMaxTets - 1), 3).packed < FacetSlot::kNone);
 
 // Vertices of facet f (opposite vertex f), ordered so that vertex f lies on
 // their positive side: orient3d(p[kFacet[f][0]], p[kFacet[f][1]], p[kFacet[f][2]], p[f]) > 0.
@@ -124,7 +138,8 @@ class Triangulation {
   // --- construction -------------------------------------------------------
   // Inserts one weighted point. `hint` is a tetrahedron at or near the point
   // (the mesher always knows one); kNoTet starts from the last insertion.
-  // Throws InputError for non-finite or out-of-range coordinates or weight.
+  // Throws InputError for non-finite or out-of-range coordinates or weight,
+  // LimitError when the ids run out (kMaxVertices, kMaxTets).
   InsertResult insert(const Vec3& p, double weight = 0.0, TetId hint = kNoTet);
 
   // Same, but `accept` first sees the conflict zone (the tetrahedra the
@@ -141,7 +156,8 @@ class Triangulation {
   // BulkIds::spatial (the default, and faster: memory follows the insertion
   // order) the new ids follow the insertion order; with BulkIds::input they
   // follow the input order. Deterministic for a given seed.
-  // Throws InputError if a point is out of range (nothing is inserted then).
+  // Throws InputError if a point is out of range, LimitError if the vertex
+  // ids would run out (nothing is inserted then in either case).
   enum class BulkIds { spatial, input };
   std::vector<VertexId> insert_bulk(std::span<const Vec3> points,
                                     std::span<const double> weights = {}, uint64_t seed = 1,
@@ -302,6 +318,7 @@ class Triangulation {
  private:
   friend struct TriangulationTestAccess;  // lets the tests corrupt a copy
   static constexpr VertexId kDeadMark = kGhost - 2;
+  static_assert(kDeadMark == kMaxVertices);
 
   struct Scratch;  // reusable buffers for insertion and removal
 

@@ -1,10 +1,12 @@
-// Tests of the triangulation's 32-bit ids: FacetSlot packing and unpacking,
-// up to the largest tetrahedron ids, checked without building a big mesh.
+// Tests of the triangulation's 32-bit ids: FacetSlot packing and unpacking up
+// to the largest tetrahedron ids, and the limits that keep ids from wrapping,
+// checked at ids around 2^29 and 2^30 without building a big mesh.
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <vector>
 
+#include "tessa/error.hpp"
 #include "triangulation/random_points.hpp"
 #include "triangulation/triangulation.hpp"
 
@@ -48,6 +50,43 @@ TEST(FacetSlot, NamesTheNeighbourAndTheSharedFacet) {
       ASSERT_EQ(t.neighbor_slot(s.tet(), s.facet()), FacetSlot(c, f));
     }
   });
+}
+
+TEST(IdLimits, TetCapacityGrowsByChunksUpToTheLimit) {
+  EXPECT_EQ(grown_tet_capacity(0), 1024u);
+  EXPECT_EQ(grown_tet_capacity(1024), 2048u);
+  EXPECT_EQ(grown_tet_capacity(k2p29), size_t(k2p29) + (k2p29 >> 5));
+  EXPECT_EQ(grown_tet_capacity(kMaxTets - 5000), kMaxTets);  // clamped
+  EXPECT_EQ(grown_tet_capacity(kMaxTets - 1), kMaxTets);
+  EXPECT_THROW(grown_tet_capacity(kMaxTets), LimitError);
+  EXPECT_THROW(grown_tet_capacity(k2p30), LimitError);
+  // From empty to full: every capacity stays at or below kMaxTets, so every
+  // tetrahedron id (below the capacity) packs into a FacetSlot.
+  size_t cap = 0, steps = 0;
+  while (cap < kMaxTets) {
+    const size_t next = grown_tet_capacity(cap);
+    ASSERT_GT(next, cap);
+    ASSERT_LE(next, kMaxTets);
+    cap = next;
+    ++steps;
+  }
+  EXPECT_EQ(cap, kMaxTets);
+  EXPECT_LT(steps, 1000u);
+  const FacetSlot last(TetId(cap - 1), 3);
+  EXPECT_EQ(last.tet(), cap - 1);
+  EXPECT_FALSE(last.is_none());
+}
+
+TEST(IdLimits, VertexIdsStopBeforeTheReservedValues) {
+  EXPECT_NO_THROW(check_vertex_count(0));
+  EXPECT_NO_THROW(check_vertex_count(kMaxVertices));
+  EXPECT_THROW(check_vertex_count(kMaxVertices + 1), LimitError);
+  EXPECT_THROW(check_vertex_count(size_t(1) << 32), LimitError);
+  // The largest id is below every reserved value.
+  const VertexId largest = VertexId(kMaxVertices - 1);
+  EXPECT_LT(largest, kNoVertex);
+  EXPECT_LT(largest, kGhost);
+  EXPECT_LT(largest, kNoVertex - 1);  // a free slot's mark
 }
 
 }  // namespace
