@@ -50,24 +50,24 @@ bool Triangulation::in_conflict(TetId t, const Vec3& p, double w, VertexId key) 
   return conflict(t, p, w, key);
 }
 
-InsertResult Triangulation::insert(const Vec3& p, double w, TetId hint) {
-  return insert(p, w, hint, CavityFilter());
+InsertResult Triangulation::insert(Context& ctx, const Vec3& p, double w, TetId hint) {
+  return insert(ctx, p, w, hint, CavityFilter());
 }
 
-InsertResult Triangulation::insert(const Vec3& p, double w, TetId hint,
+InsertResult Triangulation::insert(Context& ctx, const Vec3& p, double w, TetId hint,
                                    const CavityFilter& accept) {
-  scratch_->journal_valid = false;
+  State& S = begin(ctx);
   check_input(p, w, points_.size());
   const VertexId v = new_vertex(p, w);
   if (dimension_ < 3) {
     pending_.push_back(v);
-    try_make_3d();
+    try_make_3d(S);
     if (dimension_ < 3) return {v, InsertStatus::pending, 0};
     // The pending points, this one included, were placed by try_make_3d.
     if (vstate_[v] == VertexState::active) return {v, InsertStatus::inserted, 0};
     return {kNoVertex, InsertStatus::hidden, 0};
   }
-  InsertResult r = insert_vertex(v, hint, accept ? &accept : nullptr);
+  InsertResult r = insert_vertex(S, v, hint, accept ? &accept : nullptr);
   if (r.status != InsertStatus::inserted) {
     // Not stored: give the id back (it is the last one).
     points_.pop_back();
@@ -79,16 +79,16 @@ InsertResult Triangulation::insert(const Vec3& p, double w, TetId hint,
   return r;
 }
 
-std::vector<VertexId> Triangulation::insert_bulk(std::span<const Vec3> pts,
+std::vector<VertexId> Triangulation::insert_bulk(Context& ctx, std::span<const Vec3> pts,
                                                  std::span<const double> ws, uint64_t seed,
                                                  BulkIds ids) {
-  scratch_->journal_valid = false;
+  State& S = begin(ctx);
   if (!ws.empty() && ws.size() != pts.size())
     throw InputError("triangulation: " + std::to_string(ws.size()) + " weights for " +
                      std::to_string(pts.size()) + " points");
   for (size_t i = 0; i < pts.size(); ++i) check_input(pts[i], ws.empty() ? 0.0 : ws[i], i);
   check_vertex_count(points_.size() + pts.size());  // before any vertex is made
-  reserve(points_.size() + pts.size());
+  reserve(S, points_.size() + pts.size());
   const std::vector<uint32_t> order = brio_order(pts, seed);
   // Vertex k of this call is input point order[k] (spatial ids: the points
   // array is then in insertion order, so the walk and the conflict search
@@ -105,10 +105,10 @@ std::vector<VertexId> Triangulation::insert_bulk(std::span<const Vec3> pts,
     const VertexId v = base + VertexId(spatial ? k : i);
     if (dimension_ < 3) {
       pending_.push_back(v);
-      try_make_3d();
+      try_make_3d(S);
       continue;
     }
-    const InsertResult r = insert_vertex(v, kNoTet);
+    const InsertResult r = insert_vertex(S, v, kNoTet);
     result[i] = r.status == InsertStatus::duplicate ? r.vertex : v;
   }
   // Points placed by try_make_3d or still pending get their own id; points
@@ -123,34 +123,38 @@ std::vector<VertexId> Triangulation::insert_bulk(std::span<const Vec3> pts,
   }
   return result;
 }
+
 // ---------------------------------------------------------------------------
 // Insertion
 
-InsertResult Triangulation::insert_vertex(VertexId v, TetId hint, const CavityFilter* accept) {
-  return weighted_ ? insert_vertex_impl<true>(v, hint, accept)
-                   : insert_vertex_impl<false>(v, hint, accept);
+InsertResult Triangulation::insert_vertex(State& S, VertexId v, TetId hint,
+                                          const CavityFilter* accept) {
+  return weighted_ ? insert_vertex_impl<true>(S, v, hint, accept)
+                   : insert_vertex_impl<false>(S, v, hint, accept);
 }
 
-// Replaces the cavity (cavity_, marked kIn, its boundary in S.boundary with
-// the outer neighbours marked kOut) by the cone from v over its boundary,
-// reusing the cavity's slots; clears the marks and fills created_.
-void Triangulation::star_cavity() {
-  Scratch& S = *scratch_;
-  uint8_t* mark = mark_.data();
-  created_.clear();
-  for (TetId c : cavity_)
+// Replaces the cavity (S.removed, marked kIn, its boundary in S.boundary
+// with the outer neighbours marked kOut) by the cone from v over its
+// boundary, reusing the cavity's slots; clears the marks and fills
+// S.created.
+void Triangulation::star_cavity(State& S) {
+  uint8_t* mark = S.mark.data();
+  const std::vector<TetId>& cavity = S.removed;
+  std::vector<TetId>& created = S.created;
+  created.clear();
+  for (TetId c : cavity)
     if (is_infinite(c)) --n_infinite_tets_;
-  const Scratch::EdgeTable edges = S.reset_edges(S.boundary.size() * 3 / 2 + 1);
+  const State::EdgeTable edges = S.reset_edges(S.boundary.size() * 3 / 2 + 1);
   size_t reuse = 0;
   for (const auto& b : S.boundary) {
     TetId t;
-    if (reuse < cavity_.size()) {
-      t = cavity_[reuse++];
+    if (reuse < cavity.size()) {
+      t = cavity[reuse++];
     } else {
-      t = new_tet();
-      mark = mark_.data();
+      t = new_tet(S);
+      mark = S.mark.data();
     }
-    created_.push_back(t);
+    created.push_back(t);
     mark[t] = 0;
     VertexId* tv = records_[t].v;
     std::memcpy(tv, b.v, sizeof b.v);
@@ -182,8 +186,8 @@ void Triangulation::star_cavity() {
   for (const auto& b : S.boundary) mark[b.outer.tet()] = 0;
   // Cavity slots not reused (v hid vertices, or a move's region had more
   // tetrahedra than boundary facets) are freed.
-  for (; reuse < cavity_.size(); ++reuse) {
-    const TetId c = cavity_[reuse];
+  for (; reuse < cavity.size(); ++reuse) {
+    const TetId c = cavity[reuse];
     records_[c].v[0] = kDeadMark;
     mark[c] = 0;
     free_tets_.push_back(c);
@@ -192,12 +196,13 @@ void Triangulation::star_cavity() {
 }
 
 template <bool kWeighted>
-InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const CavityFilter* accept) {
-  Scratch& S = *scratch_;
+InsertResult Triangulation::insert_vertex_impl(State& S, VertexId v, TetId hint,
+                                               const CavityFilter* accept) {
+  std::vector<TetId>& cavity = S.removed;
   const Vec3& p = points_[v];
-  const TetId t0 = locate_from(p, hint);
-  cavity_.clear();
-  created_.clear();
+  const TetId t0 = locate_from(S, p, hint);
+  cavity.clear();
+  S.created.clear();
 
   if (!is_infinite(t0)) {
     // A point at an existing vertex is a duplicate unless it is heavier.
@@ -220,16 +225,16 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
   // Conflict zone: a search from t0 through conflicting neighbours.
   // Marks: kIn for the cavity, kOut for tested neighbours outside it; both
   // are cleared again below (all of them are boundary neighbours or reused).
-  uint8_t* mark = mark_.data();
+  uint8_t* mark = S.mark.data();
   S.boundary.clear();
   mark[t0] = kIn;
-  cavity_.push_back(t0);
-  // Breadth first, with cavity_ as the queue: a tetrahedron found in conflict
+  cavity.push_back(t0);
+  // Breadth first, with the cavity as the queue: a tetrahedron found in conflict
   // has its record in cache, so its neighbours' records are prefetched then
   // and have arrived by the time it is expanded.
   for (int f = 0; f < 4; ++f) __builtin_prefetch(&records_[records_[t0].adj[f].tet()]);
-  for (size_t q = 0; q < cavity_.size(); ++q) {
-    const TetId c = cavity_[q];
+  for (size_t q = 0; q < cavity.size(); ++q) {
+    const TetId c = cavity[q];
     for (int f = 0; f < 4; ++f) {
       const FacetSlot slot = records_[c].adj[f];
       const TetId n = slot.tet();
@@ -237,7 +242,7 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
       if (mark[n] != kOut) {
         if (conflict_impl<kWeighted>(n, p, wv, v)) {
           mark[n] = kIn;
-          cavity_.push_back(n);
+          cavity.push_back(n);
           for (int g = 0; g < 4; ++g) __builtin_prefetch(&records_[records_[n].adj[g].tet()]);
           continue;
         }
@@ -247,10 +252,10 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
     }
   }
 
-  if (accept && !(*accept)(cavity_)) {
-    for (TetId c : cavity_) mark[c] = 0;
+  if (accept && !(*accept)(cavity)) {
+    for (TetId c : cavity) mark[c] = 0;
     for (const auto& b : S.boundary) mark[b.outer.tet()] = 0;
-    cavity_.clear();
+    cavity.clear();
     vstate_[v] = VertexState::hidden;  // given back by insert()
     ++n_hidden_;
     return {kNoVertex, InsertStatus::rejected, 0};
@@ -259,6 +264,7 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
   // Vertices inside the cavity but on no boundary facet are hidden by v.
   uint32_t n_hidden_by_v = 0;
   if constexpr (kWeighted) {
+    if (S.vertex_stamp.size() < points_.size()) S.vertex_stamp.resize(points_.capacity(), 0);
     if (++S.vstamp == 0) {
       std::fill(S.vertex_stamp.begin(), S.vertex_stamp.end(), 0u);
       S.vstamp = 1;
@@ -268,7 +274,7 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
       for (int i = 0; i < 4; ++i)
         if (b.v[i] != kGhost) S.vertex_stamp[b.v[i]] = on_boundary;
     if (S.refuse_hiding) {
-      const bool hides = std::any_of(cavity_.begin(), cavity_.end(), [&](TetId c) {
+      const bool hides = std::any_of(cavity.begin(), cavity.end(), [&](TetId c) {
         for (int i = 0; i < 4; ++i) {
           const VertexId u = records_[c].v[i];
           if (u != kGhost && S.vertex_stamp[u] != on_boundary) return true;
@@ -276,15 +282,15 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
         return false;
       });
       if (hides) {  // nothing changed yet
-        for (TetId c : cavity_) mark[c] = 0;
+        for (TetId c : cavity) mark[c] = 0;
         for (const auto& b : S.boundary) mark[b.outer.tet()] = 0;
-        cavity_.clear();
+        cavity.clear();
         vstate_[v] = VertexState::hidden;
         ++n_hidden_;
         return {kNoVertex, InsertStatus::rejected, 0};
       }
     }
-    for (TetId c : cavity_)
+    for (TetId c : cavity)
       for (int i = 0; i < 4; ++i) {
         const VertexId u = records_[c].v[i];
         if (u == kGhost || S.vertex_stamp[u] == on_boundary) continue;
@@ -298,13 +304,13 @@ InsertResult Triangulation::insert_vertex_impl(VertexId v, TetId hint, const Cav
   }
 
   if (S.journal_insert)  // a move's insertion step: keep the old tetrahedra's records
-    for (TetId c : cavity_)
+    for (TetId c : cavity)
       if (!std::binary_search(S.created_first.begin(), S.created_first.end(), c))
-        journal_tets(std::span<const TetId>(&c, 1));
-  star_cavity();
+        journal_tets(S, std::span<const TetId>(&c, 1));
+  star_cavity(S);
   vstate_[v] = VertexState::active;
   ++n_active_vertices_;
-  last_tet_ = created_.front();
+  S.start = S.created.front();
   return {v, InsertStatus::inserted, n_hidden_by_v};
 }
 

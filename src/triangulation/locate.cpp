@@ -3,18 +3,21 @@
 #include "geometry/predicates.hpp"
 #include "tessa/error.hpp"
 #include "triangulation/triangulation.hpp"
+#include "triangulation/triangulation_impl.hpp"
 
 namespace tessa::triangulation {
 
 using geometry::orient3d;
 
-TetId Triangulation::locate(const Vec3& p, TetId hint) const {
+TetId Triangulation::locate(Context& ctx, const Vec3& p, TetId hint) const {
   if (dimension_ < 3) throw InputError("triangulation: locate() needs a 3D triangulation");
-  return locate_from(p, hint);
+  return locate_from(state_of(ctx), p, hint);
 }
 
-TetId Triangulation::locate_from(const Vec3& p, TetId t) const {
-  if (t == kNoTet || t >= tet_capacity() || records_[t].v[0] == kDeadMark) t = last_tet_;
+// Starts at t, or where S's last operation ended, or at the first live
+// tetrahedron, whichever is the first that is live.
+TetId Triangulation::locate_from(State& S, const Vec3& p, TetId t) const {
+  if (t == kNoTet || t >= tet_capacity() || records_[t].v[0] == kDeadMark) t = S.start;
   if (t == kNoTet || t >= tet_capacity() || records_[t].v[0] == kDeadMark) {
     t = 0;
     while (records_[t].v[0] == kDeadMark) ++t;
@@ -24,6 +27,7 @@ TetId Triangulation::locate_from(const Vec3& p, TetId t) const {
   // is random so that the walk cannot cycle forever (Devillers, Pion &
   // Teillaud 2002), and the step budget makes even bad luck finite.
   const size_t budget = 64 + 4 * n_tets_;
+  uint64_t rng = S.rng;  // a local: the predicates' calls cannot touch it
   TetId prev = kNoTet;
   for (size_t step = 0; step < budget; ++step) {
     const TetRecord& rt = records_[t];
@@ -31,10 +35,10 @@ TetId Triangulation::locate_from(const Vec3& p, TetId t) const {
     // The next tetrahedron is one of these: start loading them all while the
     // orientation tests decide which.
     for (int f = 0; f < 4; ++f) __builtin_prefetch(&records_[rt.adj[f].tet()]);
-    rng_state_ ^= rng_state_ << 13;
-    rng_state_ ^= rng_state_ >> 7;
-    rng_state_ ^= rng_state_ << 17;
-    const int r = int(rng_state_ & 3);
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    const int r = int(rng & 3);
     TetId next = kNoTet;
     for (int k = 0; k < 4; ++k) {
       const int f = (r + k) & 3;
@@ -48,12 +52,19 @@ TetId Triangulation::locate_from(const Vec3& p, TetId t) const {
         break;
       }
     }
-    if (next == kNoTet) return t;
+    if (next == kNoTet) {
+      S.rng = rng;
+      return t;
+    }
     prev = t;
     t = next;
-    if (is_infinite(t)) return t;
+    if (is_infinite(t)) {
+      S.rng = rng;
+      return t;
+    }
   }
-  ++locate_fallbacks_;
+  S.rng = rng;
+  ++S.locate_fallbacks;
   return locate_scan(p);
 }
 

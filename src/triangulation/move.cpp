@@ -16,7 +16,8 @@ namespace tessa::triangulation {
 
 using geometry::orient3d;
 
-InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w, MoveHiding hiding) {
+InsertStatus Triangulation::move(Context& ctx, VertexId v, const Vec3& p, double w,
+                                 MoveHiding hiding) {
   if (!is_active(v))
     throw InputError("triangulation: cannot move vertex " + std::to_string(v) +
                      ": it is not a vertex of the triangulation");
@@ -28,76 +29,76 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w, MoveHiding
     weighted_ = true;
     weights_.assign(points_.size(), 0.0);
   }
-  if (weighted_ && scratch_->vertex_stamp.size() < points_.size())
-    scratch_->vertex_stamp.resize(points_.capacity(), 0);
-  Scratch& S = *scratch_;
+  State& S = begin(ctx);
   S.journal.clear();
   S.journal_v = v;
   S.journal_p = points_[v];
   S.journal_w = weight(v);
   S.journal_valid = true;
+  S.journal_generation = generation_.id();
+  S.journal_change = changes_;
   // The two local paths need v inside the hull (no infinite tetrahedron in
   // its star); they share the star.
   S.star.clear();
-  incident_tets(v, S.star);
+  collect_star(S, v, S.star);
   const bool on_hull =
       std::any_of(S.star.begin(), S.star.end(), [&](TetId t) { return is_infinite(t); });
-  if (!on_hull && move_in_place(v, p, w)) {
-    ++move_stats_.in_place;
+  if (!on_hull && move_in_place(S, v, p, w)) {
+    ++S.move_stats.in_place;
     return InsertStatus::inserted;
   }
-  if (!on_hull && move_by_recone(v, p, w)) {
-    ++move_stats_.recone;
+  if (!on_hull && move_by_recone(S, v, p, w)) {
+    ++S.move_stats.recone;
     return InsertStatus::inserted;
   }
-  ++move_stats_.general;
+  ++S.move_stats.general;
 
   // The star changes: remove, then insert at the new place. The lists of
   // deleted and created tetrahedra cover both steps: deleted = the old star
   // and the old tetrahedra the insertion destroyed; created = what is alive
   // of both steps' new tetrahedra.
   S.star.clear();
-  incident_tets(v, S.star);
-  journal_tets(S.star);
-  remove_impl(v);
-  S.removed_first.assign(cavity_.begin(), cavity_.end());
-  S.created_first.assign(created_.begin(), created_.end());
+  collect_star(S, v, S.star);
+  journal_tets(S, S.star);
+  remove_impl(S, v);
+  S.removed_first.assign(S.removed.begin(), S.removed.end());
+  S.created_first.assign(S.created.begin(), S.created.end());
   std::sort(S.created_first.begin(), S.created_first.end());
   points_[v] = p;
   if (weighted_) weights_[v] = w;
   vstate_[v] = VertexState::pending;
-  const TetId hint = last_tet_;
+  const TetId hint = S.start;
   S.journal_insert = true;
   S.refuse_hiding = hiding == MoveHiding::refuse;
-  const InsertResult r = insert_vertex(v, hint);
+  const InsertResult r = insert_vertex(S, v, hint);
   S.journal_insert = false;
   S.refuse_hiding = false;
   if (hiding == MoveHiding::refuse && r.status != InsertStatus::inserted) {
-    restore_removed(v);
+    restore_removed(S, v);
     return InsertStatus::rejected;
   }
   if (r.status != InsertStatus::inserted || r.hidden_vertices > 0) S.journal_valid = false;
-  // insert_vertex set cavity_/created_ to its own step (and left them as the
-  // removal's if v ended up hidden or a duplicate).
+  // insert_vertex set S's lists to its own step (and emptied them if v
+  // ended up hidden or a duplicate).
   const bool inserted = r.status == InsertStatus::inserted;
   std::vector<TetId>& removed = S.removed_all;
   std::vector<TetId>& created = S.created_all;
   removed = S.removed_first;
   created.clear();
   if (inserted) {
-    std::vector<TetId> second(cavity_.begin(), cavity_.end());
+    std::vector<TetId> second(S.removed.begin(), S.removed.end());
     std::sort(second.begin(), second.end());
     for (TetId t : second)
       if (!std::binary_search(S.created_first.begin(), S.created_first.end(), t))
         removed.push_back(t);
     for (TetId t : S.created_first)
       if (!std::binary_search(second.begin(), second.end(), t)) created.push_back(t);
-    created.insert(created.end(), created_.begin(), created_.end());
+    created.insert(created.end(), S.created.begin(), S.created.end());
   } else {
     created = S.created_first;
   }
-  cavity_.assign(removed.begin(), removed.end());
-  created_.assign(created.begin(), created.end());
+  S.removed.assign(removed.begin(), removed.end());
+  S.created.assign(created.begin(), created.end());
   return r.status;
 }
 
@@ -105,8 +106,7 @@ InsertStatus Triangulation::move(VertexId v, const Vec3& p, double w, MoveHiding
 // hide vertices): the removal's tetrahedra go and v's star comes back from
 // the journal in its own slots, so that nothing outside the triangulation
 // (per-slot data of the complex) sees a change.
-void Triangulation::restore_removed(VertexId v) {
-  Scratch& S = *scratch_;
+void Triangulation::restore_removed(State& S, VertexId v) {
   for (TetId t : S.created_first) kill_tet(t);
   auto& star = S.removed_first;  // the star's slots (the journal's, in order)
   std::sort(star.begin(), star.end());
@@ -120,7 +120,7 @@ void Triangulation::restore_removed(VertexId v) {
     *it = free_tets_.back();
     free_tets_.pop_back();
     ++n_tets_;
-    mark_[r.slot] = 0;
+    S.mark[r.slot] = 0;
     records_[r.slot] = r.rec;
     bool infinite = false;
     for (int j = 0; j < 4; ++j) {
@@ -142,19 +142,19 @@ void Triangulation::restore_removed(VertexId v) {
   --n_hidden_;  // the failed insertion counted v as hidden
   ++n_active_vertices_;
   S.journal_valid = false;
-  cavity_.clear();
-  created_.clear();
-  last_tet_ = S.journal.front().slot;
+  S.removed.clear();
+  S.created.clear();
+  S.start = S.journal.front().slot;
 }
 
-void Triangulation::tets_before_move(std::vector<TetId>& slots,
+void Triangulation::tets_before_move(const Context& ctx, std::vector<TetId>& slots,
                                      std::vector<VertexId>& vertices) const {
-  const Scratch& S = *scratch_;
-  if (!S.journal_valid) throw InternalError("triangulation: no move to look back on");
+  if (!can_look_back(ctx)) throw InternalError("triangulation: no move to look back on");
+  const State& S = *ctx.state_;
   slots.clear();
   vertices.clear();
   if (S.journal.empty()) {  // in place: the same tetrahedra, the vertex elsewhere
-    for (TetId t : cavity_) {
+    for (TetId t : S.removed) {
       slots.push_back(t);
       vertices.insert(vertices.end(), records_[t].v, records_[t].v + 4);
     }
@@ -166,43 +166,42 @@ void Triangulation::tets_before_move(std::vector<TetId>& slots,
   }
 }
 
-Vec3 Triangulation::point_before_move() const {
-  if (!scratch_->journal_valid) throw InternalError("triangulation: no move to look back on");
-  return scratch_->journal_p;
+Vec3 Triangulation::point_before_move(const Context& ctx) const {
+  if (!can_look_back(ctx)) throw InternalError("triangulation: no move to look back on");
+  return ctx.state_->journal_p;
 }
 
-void Triangulation::journal_tets(std::span<const TetId> tets) {
-  Scratch& S = *scratch_;
+void Triangulation::journal_tets(State& S, std::span<const TetId> tets) {
   for (TetId t : tets) {
-    Scratch::Record r;
+    State::Record r;
     r.slot = t;
     r.rec = records_[t];
     S.journal.push_back(r);
   }
 }
 
-void Triangulation::undo_move() {
-  Scratch& S = *scratch_;
-  if (!S.journal_valid || !is_active(S.journal_v))
+void Triangulation::undo_move(Context& ctx) {
+  if (!can_look_back(ctx) || !is_active(ctx.state_->journal_v))
     throw InternalError("triangulation: undo_move without a move to undo");
-  S.journal_valid = false;
+  State& S = begin(ctx);  // (the journal is no longer valid after this)
   const VertexId v = S.journal_v;
   points_[v] = S.journal_p;
   if (weighted_) weights_[v] = S.journal_w;
+  std::vector<TetId>& created = S.created;
   if (S.journal.empty()) {  // an in-place move: the star is unchanged
-    std::swap(cavity_, created_);
-    undo_origins_.assign(created_.begin(), created_.end());
+    std::swap(S.removed, created);
+    S.undo_origins.assign(created.begin(), created.end());
     return;
   }
   // The tetrahedra of the move go; the old ones come back in free slots,
   // linked to each other through the map and to the unchanged outer ones.
-  std::vector<TetId> gone(created_.begin(), created_.end());
+  std::vector<TetId> gone(created.begin(), created.end());
   for (TetId t : gone) kill_tet(t);
-  created_.clear();
+  created.clear();
   for (size_t i = 0; i < S.journal.size(); ++i) {
-    const TetId t = new_tet();
-    mark_[t] = 0;
-    created_.push_back(t);
+    const TetId t = new_tet(S);
+    S.mark[t] = 0;
+    created.push_back(t);
   }
   // Facets shared by two restored tetrahedra are matched by their vertices
   // (a record taken after the removal step points into the removal's own
@@ -212,7 +211,7 @@ void Triangulation::undo_move() {
   keys.clear();
   for (size_t i = 0; i < S.journal.size(); ++i) {
     const auto& r = S.journal[i];
-    const TetId t = created_[i];
+    const TetId t = created[i];
     bool infinite = false;
     for (int j = 0; j < 4; ++j) {
       records_[t].v[j] = r.rec.v[j];
@@ -231,7 +230,7 @@ void Triangulation::undo_move() {
   }
   std::sort(keys.begin(), keys.end());
   // From journal indices to the restored tetrahedra's slots.
-  auto slot_of = [&](FacetSlot k) { return FacetSlot(created_[k.tet()], k.facet()); };
+  auto slot_of = [&](FacetSlot k) { return FacetSlot(created[k.tet()], k.facet()); };
   for (size_t i = 0; i < keys.size(); ++i) {
     const FacetSlot a = slot_of(keys[i].slot);
     if (i + 1 < keys.size() && keys[i + 1].k == keys[i].k) {
@@ -245,10 +244,10 @@ void Triangulation::undo_move() {
     adj_at(a) = outer;
     adj_at(outer) = a;
   }
-  cavity_.assign(gone.begin(), gone.end());
-  undo_origins_.clear();
-  for (const auto& r : S.journal) undo_origins_.push_back(r.slot);
-  last_tet_ = created_.front();
+  S.removed.assign(gone.begin(), gone.end());
+  S.undo_origins.clear();
+  for (const auto& r : S.journal) S.undo_origins.push_back(r.slot);
+  S.start = created.front();
 }
 
 // Power test of x against the tetrahedron with vertices q (positively
@@ -280,16 +279,16 @@ Triangulation::Placement Triangulation::place(VertexId v, const Vec3& p, double 
 // (plan_flip23) may still give the regular triangulation. Most of the
 // optimizers' moves (short steps, growing weights) pass, and skip the
 // removal's link triangulation.
-bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
-  Scratch& S = *scratch_;  // S.star: v's star, without infinite tetrahedra
+bool Triangulation::move_by_recone(State& S, VertexId v, const Vec3& p, double w) {
   const Placement old = place(v, p, w);
-  uint8_t* mark = mark_.data();
-  cavity_.assign(S.star.begin(), S.star.end());
-  for (TetId t : cavity_) mark[t] = kIn;
+  uint8_t* mark = S.mark.data();
+  std::vector<TetId>& cavity = S.removed;  // the region
+  cavity.assign(S.star.begin(), S.star.end());
+  for (TetId t : cavity) mark[t] = kIn;
   S.boundary.clear();
   bool ok = true;
-  for (size_t q = 0; q < cavity_.size() && ok; ++q) {
-    const TetId c = cavity_[q];
+  for (size_t q = 0; q < cavity.size() && ok; ++q) {
+    const TetId c = cavity[q];
     for (int f = 0; f < 4; ++f) {
       const FacetSlot slot = records_[c].adj[f];
       const TetId n = slot.tet();
@@ -301,7 +300,7 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
             break;
           }
           mark[n] = kIn;
-          cavity_.push_back(n);
+          cavity.push_back(n);
           continue;
         }
         mark[n] = kOut;
@@ -354,34 +353,34 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
     }
   }
   Flip23 flip;
-  if (ok && bad != SIZE_MAX) ok = plan_flip23(v, bad, flip);
+  if (ok && bad != SIZE_MAX) ok = plan_flip23(S, v, bad, flip);
   if (ok) {  // no vertex of the region may vanish inside it
     auto& on = S.recone_vertices;
     on.clear();
     for (const auto& b : S.boundary)
       for (int j = 0; j < 4; ++j) on.push_back(b.v[j]);
     std::sort(on.begin(), on.end());
-    for (TetId c : cavity_)
+    for (TetId c : cavity)
       for (int j = 0; j < 4 && ok; ++j)
         if (!std::binary_search(on.begin(), on.end(), records_[c].v[j])) ok = false;
   }
   if (!ok) {
-    for (TetId c : cavity_) mark[c] = 0;
+    for (TetId c : cavity) mark[c] = 0;
     for (const auto& b : S.boundary) mark[b.outer.tet()] = 0;
     // Outer tetrahedra tested before the search stopped.
-    for (TetId c : cavity_)
+    for (TetId c : cavity)
       for (int f = 0; f < 4; ++f) mark[records_[c].adj[f].tet()] = 0;
     place(v, old.p, old.w);
-    cavity_.clear();
+    cavity.clear();
     return false;
   }
-  journal_tets(cavity_);
-  star_cavity();
+  journal_tets(S, cavity);
+  star_cavity(S);
   if (bad != SIZE_MAX) {
-    apply_flip23(flip);
-    ++move_stats_.recone_flip;
+    apply_flip23(S, flip);
+    ++S.move_stats.recone_flip;
   }
-  last_tet_ = created_.front();
+  S.start = S.created.front();
   return true;
 }
 
@@ -393,8 +392,7 @@ bool Triangulation::move_by_recone(VertexId v, const Vec3& p, double w) {
 // locally regular: the two on the region's boundary against the outer
 // tetrahedra, the four through v against the neighbouring cone tetrahedra
 // (the three facets between the new ones are, as the flipped one was not).
-bool Triangulation::plan_flip23(VertexId v, size_t edge_index, Flip23& fl) const {
-  const Scratch& S = *scratch_;
+bool Triangulation::plan_flip23(const State& S, VertexId v, size_t edge_index, Flip23& fl) const {
   const auto& edges = S.recone_edges;
   fl.i1 = edges[edge_index].second;
   fl.i2 = edges[edge_index + 1].second;
@@ -402,7 +400,7 @@ bool Triangulation::plan_flip23(VertexId v, size_t edge_index, Flip23& fl) const
   fl.e1 = VertexId(edges[edge_index].first);
   const auto& b1 = S.boundary[fl.i1];
   const auto& b2 = S.boundary[fl.i2];
-  auto apex_of = [&](const Scratch::Boundary& b, VertexId x, VertexId y) {
+  auto apex_of = [&](const State::Boundary& b, VertexId x, VertexId y) {
     for (int j = 0; j < 4; ++j)
       if (b.v[j] != v && b.v[j] != x && b.v[j] != y) return b.v[j];
     return kNoVertex;
@@ -456,10 +454,10 @@ bool Triangulation::plan_flip23(VertexId v, size_t edge_index, Flip23& fl) const
 }
 
 // Carries out a planned flip on the cone star_cavity() built: the cone
-// tetrahedra over boundary facets i1 and i2 (created_[i1], created_[i2])
+// tetrahedra over boundary facets i1 and i2 (S.created[i1] and [i2])
 // give their slots and one new slot to the three tetrahedra.
-void Triangulation::apply_flip23(const Flip23& fl) {
-  const TetId t1 = created_[fl.i1], t2 = created_[fl.i2];
+void Triangulation::apply_flip23(State& S, const Flip23& fl) {
+  const TetId t1 = S.created[fl.i1], t2 = S.created[fl.i2];
   // The six outer faces, by their vertex sets: for each old face not shared
   // by t1 and t2, its packed neighbour slot.
   struct Outer {
@@ -477,9 +475,9 @@ void Triangulation::apply_flip23(const Flip23& fl) {
       std::sort(o.k, o.k + 3);
       o.slot = slot;
     }
-  const TetId t3 = new_tet();
-  mark_[t3] = 0;
-  created_.push_back(t3);
+  const TetId t3 = new_tet(S);
+  S.mark[t3] = 0;
+  S.created.push_back(t3);
   const TetId slots[3] = {t1, t3, t2};  // (a, b, v, e0), (a, b, e0, e1), (a, b, e1, v)
   for (int k = 0; k < 3; ++k) {
     std::memcpy(records_[slots[k]].v, fl.t[k], sizeof fl.t[k]);
@@ -524,8 +522,7 @@ void Triangulation::apply_flip23(const Flip23& fl) {
 // regular (the rest of the triangulation does not see v): then only the
 // point changes, and the star is both the deleted and the created set. Hull
 // vertices take the general path.
-bool Triangulation::move_in_place(VertexId v, const Vec3& p, double w) {
-  Scratch& S = *scratch_;  // S.star: v's star, without infinite tetrahedra
+bool Triangulation::move_in_place(State& S, VertexId v, const Vec3& p, double w) {
   const Placement old = place(v, p, w);
   bool ok = true;
   for (TetId t : S.star) {
@@ -552,9 +549,9 @@ bool Triangulation::move_in_place(VertexId v, const Vec3& p, double w) {
     place(v, old.p, old.w);
     return false;
   }
-  cavity_.assign(S.star.begin(), S.star.end());
-  created_.assign(S.star.begin(), S.star.end());
-  last_tet_ = S.star.front();
+  S.removed.assign(S.star.begin(), S.star.end());
+  S.created.assign(S.star.begin(), S.star.end());
+  S.start = S.star.front();
   return true;
 }
 

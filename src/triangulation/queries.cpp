@@ -8,31 +8,37 @@
 #include "geometry/constructions.hpp"
 #include "tessa/error.hpp"
 #include "triangulation/triangulation.hpp"
+#include "triangulation/triangulation_impl.hpp"
 
 namespace tessa::triangulation {
 
-void Triangulation::incident_tets(VertexId v, std::vector<TetId>& out) const {
+void Triangulation::incident_tets(Context& ctx, VertexId v, std::vector<TetId>& out) const {
+  collect_star(state_of(ctx), v, out);
+}
+
+void Triangulation::collect_star(State& S, VertexId v, std::vector<TetId>& out) const {
   const TetId t0 = vertex_tet_[v];
   if (t0 == kNoTet) return;
+  uint8_t* mark = marks(S);
   const size_t first = out.size();
   out.push_back(t0);
-  mark_[t0] = kIn;
+  mark[t0] = kIn;
   for (size_t q = first; q < out.size(); ++q) {
     const TetId t = out[q];
     for (int f = 0; f < 4; ++f) {
       if (records_[t].v[f] == v) continue;  // the facet opposite v does not contain it
       const TetId n = neighbor(t, f);
-      if (mark_[n] == kIn) continue;
-      mark_[n] = kIn;
+      if (mark[n] == kIn) continue;
+      mark[n] = kIn;
       out.push_back(n);
     }
   }
-  for (size_t q = first; q < out.size(); ++q) mark_[out[q]] = 0;
+  for (size_t q = first; q < out.size(); ++q) mark[out[q]] = 0;
 }
 
-void Triangulation::adjacent_vertices(VertexId v, std::vector<VertexId>& out) const {
+void Triangulation::adjacent_vertices(Context& ctx, VertexId v, std::vector<VertexId>& out) const {
   std::vector<TetId> star;
-  incident_tets(v, star);
+  incident_tets(ctx, v, star);
   const size_t first = out.size();
   for (TetId t : star)
     for (int i = 0; i < 4; ++i) {
@@ -66,10 +72,11 @@ void Triangulation::tets_around_edge(TetId t, int i, int j, std::vector<TetId>& 
   throw InternalError("triangulation: edge circulation did not close");
 }
 
-bool Triangulation::find_edge(VertexId a, VertexId b, TetId& t, int& i, int& j) const {
+bool Triangulation::find_edge(Context& ctx, VertexId a, VertexId b, TetId& t, int& i,
+                              int& j) const {
   if (!is_active(a)) return false;
   std::vector<TetId> star;
-  incident_tets(a, star);
+  incident_tets(ctx, a, star);
   for (TetId s : star) {
     const int jb = index_of(s, b);
     if (jb >= 0) {
@@ -82,10 +89,11 @@ bool Triangulation::find_edge(VertexId a, VertexId b, TetId& t, int& i, int& j) 
   return false;
 }
 
-bool Triangulation::find_facet(VertexId a, VertexId b, VertexId c, TetId& t, int& f) const {
+bool Triangulation::find_facet(Context& ctx, VertexId a, VertexId b, VertexId c, TetId& t,
+                               int& f) const {
   if (!is_active(a)) return false;
   std::vector<TetId> star;
-  incident_tets(a, star);
+  incident_tets(ctx, a, star);
   for (TetId s : star) {
     const int jb = index_of(s, b), jc = index_of(s, c);
     if (jb >= 0 && jc >= 0) {

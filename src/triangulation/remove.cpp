@@ -15,15 +15,15 @@ namespace tessa::triangulation {
 
 using geometry::orient3d;
 
-void Triangulation::remove(VertexId v) {
-  scratch_->journal_valid = false;
+void Triangulation::remove(Context& ctx, VertexId v) {
+  State& S = begin(ctx);
   if (!is_active(v))
     throw InputError("triangulation: cannot remove vertex " + std::to_string(v) +
                      ": it is not a vertex of the triangulation");
   if (n_active_vertices_ <= 4)
     throw InputError("triangulation: cannot remove vertex " + std::to_string(v) +
                      ": fewer than four vertices would remain");
-  remove_impl(v);
+  remove_impl(S, v);
 }
 
 // The hole left by v is filled with the tetrahedra of the regular
@@ -32,10 +32,9 @@ void Triangulation::remove(VertexId v) {
 // those tetrahedra are regular for all the remaining vertices. The link is
 // inserted in increasing id order so that the sub-triangulation's own ids, its
 // SoS keys, order the points exactly as the main ids do.
-void Triangulation::remove_impl(VertexId v) {
-  Scratch& S = *scratch_;
+void Triangulation::remove_impl(State& S, VertexId v) {
   S.star.clear();
-  incident_tets(v, S.star);
+  collect_star(S, v, S.star);
   S.link.clear();
   for (TetId t : S.star)
     for (int i = 0; i < 4; ++i) {
@@ -97,10 +96,10 @@ void Triangulation::remove_impl(VertexId v) {
   const size_t sub_cap = sub.tet_capacity();
   std::vector<FacetSlot>& wall = S.wall;  // sub slot -> outer main slot, or none
   wall.assign(4 * sub_cap, FacetSlot());
-  std::vector<Scratch::HoleFacet>& table = S.facets;
+  std::vector<State::HoleFacet>& table = S.facets;
   size_t cap = 16;
   while (cap < 2 * S.star.size()) cap *= 2;
-  table.assign(cap, Scratch::HoleFacet{{kNoVertex, kNoVertex, kNoVertex}, kNoTet});
+  table.assign(cap, State::HoleFacet{{kNoVertex, kNoVertex, kNoVertex}, kNoTet});
   auto hash = [&](const std::array<VertexId, 3>& k) {
     return size_t((uint64_t(k[0]) * 0x9E3779B97F4A7C15ull ^ uint64_t(k[1]) * 0xC2B2AE3D27D4EB4Full ^
                    uint64_t(k[2]) * 0x165667B19E3779F9ull) >>
@@ -183,13 +182,14 @@ void Triangulation::remove_impl(VertexId v) {
     free_tets_.push_back(t);
     --n_tets_;
   }
-  cavity_.assign(S.star.begin(), S.star.end());
-  created_.clear();
+  S.removed.assign(S.star.begin(), S.star.end());
+  std::vector<TetId>& created = S.created;
+  created.clear();
   for (TetId s : inside) {
-    const TetId t = new_tet();
+    const TetId t = new_tet(S);
     main_of[s] = t;
-    created_.push_back(t);
-    mark_[t] = 0;
+    created.push_back(t);
+    S.mark[t] = 0;
   }
   for (TetId s : inside) {
     const TetId t = main_of[s];
@@ -216,7 +216,7 @@ void Triangulation::remove_impl(VertexId v) {
   vstate_[v] = VertexState::removed;
   vertex_tet_[v] = kNoTet;
   --n_active_vertices_;
-  last_tet_ = created_.empty() ? kNoTet : created_.front();
+  S.start = created.empty() ? kNoTet : created.front();
 }
 
 }  // namespace tessa::triangulation

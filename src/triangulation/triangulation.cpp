@@ -4,6 +4,7 @@
 #include "triangulation/triangulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -15,11 +16,75 @@ namespace tessa::triangulation {
 
 using geometry::orient3d;
 
-Triangulation::Triangulation() : scratch_(std::make_unique<Scratch>()) {}
+// ---------------------------------------------------------------------------
+// Contexts
+
+Context::Context() : state_(std::make_unique<State>()) {}
+Context::~Context() = default;
+Context::Context(Context&&) noexcept = default;
+Context& Context::operator=(Context&&) noexcept = default;
+
+std::span<const TetId> Context::removed() const {
+  return state_ ? std::span<const TetId>(state_->removed) : std::span<const TetId>();
+}
+std::span<const TetId> Context::created() const {
+  return state_ ? std::span<const TetId>(state_->created) : std::span<const TetId>();
+}
+std::span<const TetId> Context::undo_origins() const {
+  return state_ ? std::span<const TetId>(state_->undo_origins) : std::span<const TetId>();
+}
+const MoveStats& Context::move_stats() const {
+  static const MoveStats none;
+  return state_ ? state_->move_stats : none;
+}
+uint64_t Context::locate_fallbacks() const {
+  return state_ ? state_->locate_fallbacks : 0;
+}
+
+void Context::reset() {
+  if (state_) state_->reset();
+}
+
+Context::State& Triangulation::state_of(Context& ctx) const {
+  if (!ctx.state_) ctx.state_ = std::make_unique<State>();
+  State& S = *ctx.state_;
+  marks(S);
+  return S;
+}
+
+Context::State& Triangulation::begin(Context& ctx) {
+  State& S = state_of(ctx);
+  S.journal_valid = false;
+  ++changes_;
+  return S;
+}
+
+uint8_t* Triangulation::marks(State& S) const {
+  if (S.mark.size() < records_.size()) S.mark.resize(records_.size(), 0);
+  return S.mark.data();
+}
+
+bool Triangulation::can_look_back(const Context& ctx) const {
+  const State* S = ctx.state_.get();
+  return S && S->journal_valid && S->journal_generation == generation_.id() &&
+         S->journal_change == changes_;
+}
+
+uint64_t Triangulation::Generation::next() noexcept {
+  static std::atomic<uint64_t> counter{0};
+  return counter.fetch_add(1, std::memory_order_relaxed) + 1;
+}
+
+// ---------------------------------------------------------------------------
+// Storage
+
+Triangulation::Triangulation() = default;
 Triangulation::~Triangulation() = default;
 Triangulation::Triangulation(Triangulation&&) noexcept = default;
 Triangulation& Triangulation::operator=(Triangulation&&) noexcept = default;
 
+// A copy has its own default context, which starts its walks where the
+// original's would (and so makes the same choices).
 Triangulation::Triangulation(const Triangulation& o)
     : points_(o.points_),
       weights_(o.weights_),
@@ -27,20 +92,23 @@ Triangulation::Triangulation(const Triangulation& o)
       vstate_(o.vstate_),
       records_(o.records_),
       free_tets_(o.free_tets_),
-      mark_(o.mark_),
       n_slots_(o.n_slots_),
       pending_(o.pending_),
-      scratch_(std::make_unique<Scratch>()),
       dimension_(o.dimension_),
       weighted_(o.weighted_),
       n_candidates_(o.n_candidates_),
       n_active_vertices_(o.n_active_vertices_),
       n_hidden_(o.n_hidden_),
       n_tets_(o.n_tets_),
-      n_infinite_tets_(o.n_infinite_tets_),
-      last_tet_(o.last_tet_),
-      rng_state_(o.rng_state_),
-      locate_fallbacks_(o.locate_fallbacks_) {}
+      n_infinite_tets_(o.n_infinite_tets_) {
+  if (const State* from = o.default_ctx_.state_.get()) {
+    State& S = *default_ctx_.state_;
+    S.mark = from->mark;
+    S.start = from->start;
+    S.rng = from->rng;
+    S.locate_fallbacks = from->locate_fallbacks;
+  }
+}
 
 Triangulation& Triangulation::operator=(const Triangulation& o) {
   if (this != &o) *this = Triangulation(o);
@@ -48,33 +116,31 @@ Triangulation& Triangulation::operator=(const Triangulation& o) {
 }
 
 void Triangulation::clear() {
-  if (scratch_) scratch_->journal_valid = false;
+  generation_.renew();  // no journal of any context applies any more
+  default_ctx_.reset();
   // Keeps the buffers' capacity: the removal code clears a small triangulation
   // per call.
   points_.clear();
   weights_.clear();
   vertex_tet_.clear();
   vstate_.clear();
-  // records_ and mark_ keep their size too: slots from 0 up are handed out
-  // again by new_tet, whose callers write every word (growing them anew
+  // records_ and the marks keep their size too: slots from 0 up are handed
+  // out again by new_tet, whose callers write every word (growing them anew
   // filled a 1024-slot chunk per removal).
   free_tets_.clear();
   n_slots_ = 0;
   pending_.clear();
-  cavity_.clear();
-  created_.clear();
-  undo_origins_.clear();
-  move_stats_ = {};
   dimension_ = -1;
   weighted_ = false;
   n_candidates_ = 0;
   n_active_vertices_ = n_hidden_ = n_tets_ = n_infinite_tets_ = 0;
-  last_tet_ = kNoTet;
-  rng_state_ = 0x9E3779B97F4A7C15ull;
-  locate_fallbacks_ = 0;
 }
 
 void Triangulation::reserve(size_t n) {
+  reserve(state_of(default_ctx_), n);
+}
+
+void Triangulation::reserve(State& S, size_t n) {
   points_.reserve(n);
   if (weighted_) weights_.reserve(n);
   vertex_tet_.reserve(n);
@@ -83,7 +149,7 @@ void Triangulation::reserve(size_t n) {
   // never touched cost no memory.
   const size_t nt = n * 7 + 64;
   records_.reserve(nt);
-  mark_.reserve(nt);
+  S.mark.reserve(nt);
 }
 
 // Slots below n_slots_ are live or on the free list; beyond it the arrays are
@@ -92,7 +158,8 @@ void Triangulation::reserve(size_t n) {
 size_t Triangulation::memory_bytes() const {
   return points_.capacity() * sizeof(Vec3) + weights_.capacity() * sizeof(double) +
          vertex_tet_.capacity() * sizeof(TetId) + vstate_.capacity() +
-         records_.capacity() * sizeof(TetRecord) + mark_.capacity() +
+         records_.capacity() * sizeof(TetRecord) +
+         (default_ctx_.state_ ? default_ctx_.state_->mark.capacity() : 0) +
          free_tets_.capacity() * sizeof(TetId);
 }
 
@@ -140,9 +207,6 @@ VertexId Triangulation::new_vertex(const Vec3& p, double w) {
   if (weighted_) weights_.push_back(w);
   vertex_tet_.push_back(kNoTet);
   vstate_.push_back(VertexState::pending);
-  // Only weighted insertions look for hidden vertices (and use the stamps).
-  if (weighted_ && scratch_->vertex_stamp.size() < points_.size())
-    scratch_->vertex_stamp.resize(points_.capacity(), 0);
   return v;
 }
 
@@ -151,7 +215,7 @@ VertexId Triangulation::new_vertex(const Vec3& p, double w) {
 // only that point: the candidates found so far stay at the front of pending_
 // ([0] the first point, [1] one different from it, [2] one off their line), so
 // all-coplanar input stays linear.
-void Triangulation::try_make_3d() {
+void Triangulation::try_make_3d(State& S) {
   std::vector<VertexId>& P = pending_;
   const size_t i = P.size() - 1;
   auto pt = [&](size_t k) -> const Vec3& { return points_[P[k]]; };
@@ -176,15 +240,17 @@ void Triangulation::try_make_3d() {
   }
   std::swap(P[3], P[i]);
   std::vector<VertexId> rest(P.begin() + 4, P.end());
-  build_initial_tet(P[0], P[1], P[2], P[3]);
+  build_initial_tet(S, P[0], P[1], P[2], P[3]);
   pending_.clear();
   n_candidates_ = 0;
   // The others in id order: deterministic whatever order they came in.
   std::sort(rest.begin(), rest.end());
-  for (VertexId v : rest) insert_vertex(v, kNoTet);
+  for (VertexId v : rest) insert_vertex(S, v, kNoTet);
 }
 
-TetId Triangulation::new_tet() {
+// A slot for a new tetrahedron, from the free list or past the used ones;
+// S's marks stay as long as the tetrahedron array (the caller made them so).
+TetId Triangulation::new_tet(State& S) {
   TetId t;
   if (!free_tets_.empty()) {
     t = free_tets_.back();
@@ -200,9 +266,9 @@ TetId Triangulation::new_tet() {
       constexpr FacetSlot dead = FacetSlot::from_packed(kDeadMark);
       records_.resize(
           cap, TetRecord{{kDeadMark, kDeadMark, kDeadMark, kDeadMark}, {dead, dead, dead, dead}});
-      mark_.resize(cap, 0);
+      if (S.mark.size() < cap) S.mark.resize(cap, 0);
     } else {
-      mark_[t] = 0;  // a slot used before the last clear()
+      S.mark[t] = 0;  // a slot used before the last clear()
     }
     ++n_slots_;
   }
@@ -217,15 +283,15 @@ void Triangulation::kill_tet(TetId t) {
   --n_tets_;
 }
 
-void Triangulation::build_initial_tet(VertexId a, VertexId b, VertexId c, VertexId d) {
+void Triangulation::build_initial_tet(State& S, VertexId a, VertexId b, VertexId c, VertexId d) {
   if (orient3d(points_[a], points_[b], points_[c], points_[d]) < 0) std::swap(c, d);
-  const TetId t = new_tet();
+  const TetId t = new_tet(S);
   const VertexId tv[4] = {a, b, c, d};
   for (int i = 0; i < 4; ++i) records_[t].v[i] = tv[i];
   TetId inf[4];
   for (int f = 0; f < 4; ++f) {
     // Infinite tetrahedron on facet f: (F1, F0, F2, ghost) is positive in the limit.
-    const TetId u = new_tet();
+    const TetId u = new_tet(S);
     inf[f] = u;
     records_[u].v[0] = tv[kFacet[f][1]];
     records_[u].v[1] = tv[kFacet[f][0]];
@@ -253,6 +319,6 @@ void Triangulation::build_initial_tet(VertexId a, VertexId b, VertexId c, Vertex
   }
   n_active_vertices_ += 4;
   dimension_ = 3;
-  last_tet_ = t;
+  S.start = t;
 }
 }  // namespace tessa::triangulation

@@ -101,7 +101,8 @@ enum class InsertStatus : uint8_t {
   duplicate,  // same position as an existing vertex with at least the same weight:
               // the result's vertex is that existing vertex
   hidden,     // hidden by the existing vertices: not stored
-  rejected,   // the caller's cavity filter refused the insertion: nothing changed
+  rejected,   // refused (by the caller's cavity filter, or a move with MoveHiding::refuse
+              // that would hide a vertex): nothing changed
 };
 
 struct InsertResult {
@@ -126,6 +127,80 @@ struct DualOfFacet {
   Vec3 target_or_direction;  // segment end, or ray direction (not normalised)
 };
 
+// How the moves went: star kept, region re-coned (with one 2-3 flip, of
+// those), or removal and re-insertion.
+struct MoveStats {
+  uint64_t in_place = 0, recone = 0, recone_flip = 0, general = 0;
+};
+
+// The state of the operations on a triangulation, apart from the
+// triangulation itself. Every operation that changes a triangulation
+// (insert, insert_bulk, remove, move, undo_move) and every query that marks
+// tetrahedra while it searches (locate, incident_tets, adjacent_vertices,
+// find_edge, find_facet) has an overload taking a Context, and writes there
+// everything it writes besides the shared triangulation:
+// - its scratch buffers, and one visit-mark byte per tetrahedron slot (0
+//   between operations; grown to the triangulation's capacity on use);
+// - the lists of its last operation: removed(), created(), undo_origins();
+// - the journal of its last move, which undo_move, tets_before_move and
+//   point_before_move read;
+// - the walk's state: the tetrahedron a walk without a hint starts from
+//   (where the context's last operation ended) and the random generator of
+//   its facet order;
+// - its counters: move_stats(), locate_fallbacks().
+// The triangulation holds what is shared: the vertices, the tetrahedra, their
+// free list and counts. A context may serve several triangulations (a start
+// tetrahedron from another one is only a worse start), but its journal
+// belongs to one triangulation and one moment: it undoes the move while that
+// is the triangulation's last change through any context, and not once the
+// triangulation was cleared, copied or assigned to. (Threads working at once
+// will need a finer test: that nothing changed the move's region.)
+//
+// The aim: two threads working on one triangulation at once, in disjoint
+// regions, one context each. That is not possible yet: the shared part (the
+// free list, the counts, the growth of the arrays) is not synchronised, so
+// operations must not overlap in time whatever their contexts. The
+// sequential code uses one context; the triangulation's member functions
+// without one use an internal default context.
+class Context {
+ public:
+  Context();
+  ~Context();
+  Context(Context&&) noexcept;  // the moved-from context is like a new one once used
+  Context& operator=(Context&&) noexcept;
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  // What the context's last insertion, removal, move or undo changed: ids of
+  // the tetrahedra it deleted or changed (as they were; now dead or reused)
+  // and of those it created or changed. An id may be in both lists (slots
+  // are reused). After insert_bulk: its last insertion's. Empty after an
+  // insertion that was hidden, a duplicate or rejected; not touched by
+  // insertions while the triangulation is not yet 3D. The mesher updates its
+  // queues from them.
+  std::span<const TetId> removed() const;
+  std::span<const TetId> created() const;
+  // After undo_move: undo_origins()[i] is the slot that created()[i] had
+  // before the move.
+  std::span<const TetId> undo_origins() const;
+  // Moves through this context since it was made or reset.
+  const MoveStats& move_stats() const;
+  // Walks through this context that exceeded their budget and fell back to a scan.
+  uint64_t locate_fallbacks() const;
+
+  // Back to the state of a new context (lists, journal, walk, counters),
+  // keeping the buffers' memory.
+  void reset();
+
+ private:
+  friend class Triangulation;
+  // Everything above and the buffers, behind one pointer: the insertion
+  // loop then reaches all of it from one base register besides the
+  // triangulation's (a second one measured spills in the cavity search).
+  struct State;  // triangulation_impl.hpp
+  std::unique_ptr<State> state_;
+};
+
 class Triangulation {
  public:
   Triangulation();
@@ -137,17 +212,20 @@ class Triangulation {
 
   // --- construction -------------------------------------------------------
   // Inserts one weighted point. `hint` is a tetrahedron at or near the point
-  // (the mesher always knows one); kNoTet starts from the last insertion.
-  // Throws InputError for non-finite or out-of-range coordinates or weight,
-  // LimitError when the ids run out (kMaxVertices, kMaxTets).
-  InsertResult insert(const Vec3& p, double weight = 0.0, TetId hint = kNoTet);
+  // (the mesher always knows one); kNoTet starts from where ctx's last
+  // operation ended. Throws InputError for non-finite or out-of-range
+  // coordinates or weight, LimitError when the ids run out (kMaxVertices,
+  // kMaxTets). ctx.removed() / ctx.created() then list the insertion's
+  // cavity and the tetrahedra that replaced it.
+  InsertResult insert(Context& ctx, const Vec3& p, double weight = 0.0, TetId hint = kNoTet);
 
   // Same, but `accept` first sees the conflict zone (the tetrahedra the
   // insertion would delete) and may refuse it: the mesher refines an
   // encroached surface facet instead of inserting a cell's circumcentre, and
   // so computes the zone once instead of twice.
   using CavityFilter = std::function<bool(std::span<const TetId> cavity)>;
-  InsertResult insert(const Vec3& p, double weight, TetId hint, const CavityFilter& accept);
+  InsertResult insert(Context& ctx, const Vec3& p, double weight, TetId hint,
+                      const CavityFilter& accept);
 
   // Inserts many points in a spatially coherent order (BRIO rounds, each sorted
   // along a Hilbert curve). `weights` is empty (all zero) or one per point.
@@ -155,18 +233,18 @@ class Triangulation {
   // existing vertex it duplicates, or kNoVertex when it is hidden. With
   // BulkIds::spatial (the default, and faster: memory follows the insertion
   // order) the new ids follow the insertion order; with BulkIds::input they
-  // follow the input order. Deterministic for a given seed.
+  // follow the input order. Deterministic for a given seed (and state of ctx).
   // Throws InputError if a point is out of range, LimitError if the vertex
   // ids would run out (nothing is inserted then in either case).
   enum class BulkIds { spatial, input };
-  std::vector<VertexId> insert_bulk(std::span<const Vec3> points,
+  std::vector<VertexId> insert_bulk(Context& ctx, std::span<const Vec3> points,
                                     std::span<const double> weights = {}, uint64_t seed = 1,
                                     BulkIds ids = BulkIds::spatial);
 
   // Removes an active vertex and retriangulates its hole so that the result is
   // the regular triangulation of the remaining vertices. Throws InputError if
   // the vertex is not active or the remaining vertices would span less than 3D.
-  void remove(VertexId v);
+  void remove(Context& ctx, VertexId v);
 
   // Changes the position and/or weight of an active vertex, keeping its id;
   // the result is the regular triangulation of the updated set. Returns the
@@ -176,9 +254,9 @@ class Triangulation {
   // rebuilt); when the new place sees the whole region the move changes, the
   // region is re-coned from it, with one 2-3 flip where one facet of the cone
   // is not locally regular; otherwise the vertex is removed and inserted
-  // again (move_stats() counts the four). Afterwards last_removed_tets() lists the tetrahedra that
-  // existed before and were deleted or changed, last_created_tets() the
-  // tetrahedra that are new or changed (ids may appear in both: slots are
+  // again (ctx.move_stats() counts them). Afterwards ctx.removed() lists the
+  // tetrahedra that existed before and were deleted or changed, ctx.created()
+  // the tetrahedra that are new or changed (ids may appear in both: slots are
   // reused). Moving a vertex back restores the same triangulation
   // (uniqueness), possibly with other tetrahedron ids.
   //
@@ -187,25 +265,24 @@ class Triangulation {
   // it returns rejected, leaves the triangulation as it was, tetrahedron ids
   // included, and empties both lists.
   enum class MoveHiding { allow, refuse };
-  InsertStatus move(VertexId v, const Vec3& p, double weight,
+  InsertStatus move(Context& ctx, VertexId v, const Vec3& p, double weight,
                     MoveHiding hiding = MoveHiding::allow);
-  InsertStatus move(VertexId v, const Vec3& p) { return move(v, p, weight(v)); }
-  // Undoes the last move, which must have returned inserted and been the last
-  // change: the same triangulation as before it (possibly in other slots),
-  // without recomputing anything; the lists of deleted and created
-  // tetrahedra then describe the undo, and last_undo_origins()[i] is the slot
-  // that last_created_tets()[i] had before the move. Throws InternalError
+  InsertStatus move(Context& ctx, VertexId v, const Vec3& p) { return move(ctx, v, p, weight(v)); }
+  // Undoes ctx's last operation, which must be a move that returned inserted
+  // and the triangulation's last change: the same triangulation as before it
+  // (possibly in other slots), without recomputing anything. ctx.removed()
+  // and ctx.created() then describe the undo, and ctx.undo_origins()[i] is
+  // the slot that ctx.created()[i] had before the move. Throws InternalError
   // otherwise.
-  void undo_move();
-  std::span<const TetId> last_undo_origins() const { return undo_origins_; }
-  // After a move that can be undone (until the next change): the
-  // tetrahedra it deleted as they were, their slots then and four vertices
-  // each, and the moved vertex's place before it. Throws InternalError
-  // otherwise.
-  void tets_before_move(std::vector<TetId>& slots, std::vector<VertexId>& vertices) const;
-  Vec3 point_before_move() const;
+  void undo_move(Context& ctx);
+  // After a move that can be undone: the tetrahedra it deleted as they were,
+  // their slots then and four vertices each, and the moved vertex's place
+  // before it. Throws InternalError otherwise.
+  void tets_before_move(const Context& ctx, std::vector<TetId>& slots,
+                        std::vector<VertexId>& vertices) const;
+  Vec3 point_before_move(const Context& ctx) const;
 
-  // Removes everything.
+  // Removes everything, and resets the default context.
   void clear();
 
   // Reserves memory for about n vertices.
@@ -216,7 +293,7 @@ class Triangulation {
   // tetrahedron whose hull facet p lies strictly beyond. Visibility walk with
   // random facet order (cannot cycle forever: after a step budget it falls
   // back to a scan). Requires dimension() == 3.
-  TetId locate(const Vec3& p, TetId hint = kNoTet) const;
+  TetId locate(Context& ctx, const Vec3& p, TetId hint = kNoTet) const;
 
   // --- sizes and state ----------------------------------------------------
   int dimension() const { return dimension_; }  // 3 once four points span 3D, else -1
@@ -227,7 +304,8 @@ class Triangulation {
   size_t vertex_capacity() const { return points_.size(); }  // ids are below this
   size_t tet_capacity() const { return n_slots_; }           // ids are below this
   bool is_weighted() const { return weighted_; }
-  size_t memory_bytes() const;  // bytes held by the arrays
+  // Bytes held by the arrays (the default context's marks included).
+  size_t memory_bytes() const;
 
   // --- vertices -----------------------------------------------------------
   const Vec3& point(VertexId v) const { return points_[v]; }
@@ -269,16 +347,16 @@ class Triangulation {
 
   // --- adjacency queries ----------------------------------------------------
   // All tetrahedra incident to vertex v (finite and infinite), appended to out.
-  void incident_tets(VertexId v, std::vector<TetId>& out) const;
+  void incident_tets(Context& ctx, VertexId v, std::vector<TetId>& out) const;
   // Vertices adjacent to v (may include kGhost), appended to out.
-  void adjacent_vertices(VertexId v, std::vector<VertexId>& out) const;
+  void adjacent_vertices(Context& ctx, VertexId v, std::vector<VertexId>& out) const;
   // Tetrahedra around the edge (vertex(t,i), vertex(t,j)), in circular order
   // starting with t, appended to out.
   void tets_around_edge(TetId t, int i, int j, std::vector<TetId>& out) const;
   // The tetrahedra sharing an edge given by its two vertices; false if no such edge.
-  bool find_edge(VertexId a, VertexId b, TetId& t, int& i, int& j) const;
+  bool find_edge(Context& ctx, VertexId a, VertexId b, TetId& t, int& i, int& j) const;
   // A tetrahedron t and facet index f with facet f of t = {a,b,c}; false if absent.
-  bool find_facet(VertexId a, VertexId b, VertexId c, TetId& t, int& f) const;
+  bool find_facet(Context& ctx, VertexId a, VertexId b, VertexId c, TetId& t, int& f) const;
 
   // --- duals ----------------------------------------------------------------
   // Weighted circumcentre (power vertex) of a finite tetrahedron.
@@ -300,43 +378,83 @@ class Triangulation {
   // (which, with the others, implies global regularity) and hull convexity.
   ValidityReport validate() const;
 
-  // Fallback counters of point location (walks that exceeded their budget).
-  uint64_t locate_fallbacks() const { return locate_fallbacks_; }
-  // How the moves went since the last clear(): star kept, region re-coned
-  // (with one 2-3 flip, of those), or removal and re-insertion.
-  struct MoveStats {
-    uint64_t in_place = 0, recone = 0, recone_flip = 0, general = 0;
-  };
-  const MoveStats& move_stats() const { return move_stats_; }
-
-  // The cavity of the last successful insertion: ids of the tetrahedra it
-  // deleted (before deletion; now dead or reused) and of those it created.
-  // The mesher uses them to update its queues incrementally.
-  std::span<const TetId> last_removed_tets() const { return cavity_; }
-  std::span<const TetId> last_created_tets() const { return created_; }
+  // --- compatibility: to be removed once the mesher and optimizers pass
+  // contexts. The same operations and queries on the internal default
+  // context (the const queries mutate it too: its marks, its walk).
+  InsertResult insert(const Vec3& p, double weight = 0.0, TetId hint = kNoTet) {
+    return insert(default_ctx_, p, weight, hint);
+  }
+  InsertResult insert(const Vec3& p, double weight, TetId hint, const CavityFilter& accept) {
+    return insert(default_ctx_, p, weight, hint, accept);
+  }
+  std::vector<VertexId> insert_bulk(std::span<const Vec3> points,
+                                    std::span<const double> weights = {}, uint64_t seed = 1,
+                                    BulkIds ids = BulkIds::spatial) {
+    return insert_bulk(default_ctx_, points, weights, seed, ids);
+  }
+  void remove(VertexId v) { remove(default_ctx_, v); }
+  InsertStatus move(VertexId v, const Vec3& p, double weight,
+                    MoveHiding hiding = MoveHiding::allow) {
+    return move(default_ctx_, v, p, weight, hiding);
+  }
+  InsertStatus move(VertexId v, const Vec3& p) { return move(default_ctx_, v, p); }
+  void undo_move() { undo_move(default_ctx_); }
+  void tets_before_move(std::vector<TetId>& slots, std::vector<VertexId>& vertices) const {
+    tets_before_move(default_ctx_, slots, vertices);
+  }
+  Vec3 point_before_move() const { return point_before_move(default_ctx_); }
+  TetId locate(const Vec3& p, TetId hint = kNoTet) const { return locate(default_ctx_, p, hint); }
+  void incident_tets(VertexId v, std::vector<TetId>& out) const {
+    incident_tets(default_ctx_, v, out);
+  }
+  void adjacent_vertices(VertexId v, std::vector<VertexId>& out) const {
+    adjacent_vertices(default_ctx_, v, out);
+  }
+  bool find_edge(VertexId a, VertexId b, TetId& t, int& i, int& j) const {
+    return find_edge(default_ctx_, a, b, t, i, j);
+  }
+  bool find_facet(VertexId a, VertexId b, VertexId c, TetId& t, int& f) const {
+    return find_facet(default_ctx_, a, b, c, t, f);
+  }
+  std::span<const TetId> last_removed_tets() const { return default_ctx_.removed(); }
+  std::span<const TetId> last_created_tets() const { return default_ctx_.created(); }
+  std::span<const TetId> last_undo_origins() const { return default_ctx_.undo_origins(); }
+  using MoveStats = triangulation::MoveStats;
+  const MoveStats& move_stats() const { return default_ctx_.move_stats(); }  // since clear()
+  uint64_t locate_fallbacks() const { return default_ctx_.locate_fallbacks(); }
 
  private:
   friend struct TriangulationTestAccess;  // lets the tests corrupt a copy
+  friend struct Context::State;           // its journal keeps tetrahedron records
   static constexpr VertexId kDeadMark = kGhost - 2;
   static_assert(kDeadMark == kMaxVertices);
+  using State = Context::State;
 
-  struct Scratch;  // reusable buffers for insertion and removal
+  // ctx's state (made again if ctx was moved from), its marks as long as the
+  // tetrahedron array.
+  State& state_of(Context& ctx) const;
+  // The same at the start of an operation that changes the triangulation:
+  // counts the change; no context has a move to undo any more.
+  State& begin(Context& ctx);
+  uint8_t* marks(State& S) const;  // S's marks, as long as the tetrahedron array
 
   VertexId new_vertex(const Vec3& p, double w);
   void check_input(const Vec3& p, double w, size_t index) const;
-  void try_make_3d();
-  void build_initial_tet(VertexId a, VertexId b, VertexId c, VertexId d);
-  InsertResult insert_vertex(VertexId v, TetId hint, const CavityFilter* accept = nullptr);
-  TetId new_tet();
+  void try_make_3d(State& S);
+  void build_initial_tet(State& S, VertexId a, VertexId b, VertexId c, VertexId d);
+  InsertResult insert_vertex(State& S, VertexId v, TetId hint,
+                             const CavityFilter* accept = nullptr);
+  TetId new_tet(State& S);
   void kill_tet(TetId t);
-  TetId locate_from(const Vec3& p, TetId start) const;
+  void reserve(State& S, size_t n_vertices);
+  TetId locate_from(State& S, const Vec3& p, TetId start) const;
   TetId locate_scan(const Vec3& p) const;
   bool conflict(TetId t, const Vec3& p, double w, VertexId key) const;
   template <bool kWeighted>
   bool conflict_impl(TetId t, const Vec3& p, double w, VertexId key) const;
   bool conflict_infinite(TetId t, const Vec3& p, double w, VertexId key) const;
   template <bool kWeighted>
-  InsertResult insert_vertex_impl(VertexId v, TetId hint, const CavityFilter* accept);
+  InsertResult insert_vertex_impl(State& S, VertexId v, TetId hint, const CavityFilter* accept);
   bool conflict(TetId t, VertexId v) const { return conflict(t, points_[v], weight(v), v); }
   // The neighbour field that a slot names: across facet s.facet() of s.tet().
   FacetSlot& adj_at(FacetSlot s) { return records_[s.tet()].adj[s.facet()]; }
@@ -344,8 +462,8 @@ class Triangulation {
     records_[t].adj[f] = FacetSlot(u, g);
     records_[u].adj[g] = FacetSlot(t, f);
   }
-  void remove_impl(VertexId v);
-  void restore_removed(VertexId v);  // see move(): a refused general move
+  void remove_impl(State& S, VertexId v);
+  void restore_removed(State& S, VertexId v);  // see move(): a refused general move
   // Puts v at (p, w) (the weight only in a weighted triangulation) and
   // returns where it was: the two local move paths try a place and go back.
   struct Placement {
@@ -353,18 +471,21 @@ class Triangulation {
     double w;
   };
   Placement place(VertexId v, const Vec3& p, double w);
-  bool move_in_place(VertexId v, const Vec3& p, double w);
-  bool move_by_recone(VertexId v, const Vec3& p, double w);
+  bool move_in_place(State& S, VertexId v, const Vec3& p, double w);
+  bool move_by_recone(State& S, VertexId v, const Vec3& p, double w);
   struct Flip23 {
     size_t i1, i2;          // the two boundary entries whose cone tetrahedra flip
     VertexId e0, e1, a, b;  // the flipped facet is (v, e0, e1); a, b their apexes
     VertexId t[3][4];       // the new tetrahedra, positively oriented
   };
-  bool plan_flip23(VertexId v, size_t edge_index, Flip23& flip) const;
-  void apply_flip23(const Flip23& flip);
+  bool plan_flip23(const State& S, VertexId v, size_t edge_index, Flip23& flip) const;
+  void apply_flip23(State& S, const Flip23& flip);
   bool conflict_with(const VertexId q[4], VertexId x) const;
-  void star_cavity();
-  void journal_tets(std::span<const TetId> tets);
+  void star_cavity(State& S);
+  void journal_tets(State& S, std::span<const TetId> tets);
+  void collect_star(State& S, VertexId v, std::vector<TetId>& out) const;  // incident_tets
+  // ctx's journal is of this triangulation's last change.
+  bool can_look_back(const Context& ctx) const;
 
   template <class T>
   using Array = std::vector<T, util::HugePageAllocator<T>>;
@@ -383,29 +504,46 @@ class Triangulation {
   };
   static_assert(sizeof(TetRecord) == 32);
   Array<TetRecord> records_;
-  std::vector<TetId> free_tets_;  // dead slots to reuse
-  // Per tetrahedron visit mark, 0 between operations: each operation clears
-  // the marks it set (they are in cache then). One byte rather than a 32-bit
-  // stamp that needs no clearing: the cavity search's mark lookups miss the
-  // cache less in an array four times denser, which measured faster.
-  mutable Array<uint8_t> mark_;
-  static constexpr uint8_t kIn = 1, kOut = 2;
-  TetId n_slots_ = 0;  // tetrahedron slots in use (live or free-listed)
+  std::vector<TetId> free_tets_;               // dead slots to reuse
+  static constexpr uint8_t kIn = 1, kOut = 2;  // visit marks (Context::State::mark)
+  TetId n_slots_ = 0;                          // tetrahedron slots in use (live or free-listed)
 
   std::vector<VertexId> pending_;  // points waiting for the triangulation to be 3D
-  std::vector<TetId> cavity_, created_;
-  std::vector<TetId> undo_origins_;  // see last_undo_origins()
-  MoveStats move_stats_;
-  std::unique_ptr<Scratch> scratch_;
 
   int dimension_ = -1;
   bool weighted_ = false;
   uint8_t n_candidates_ = 0;  // try_make_3d's search state
   size_t n_active_vertices_ = 0, n_hidden_ = 0;
   size_t n_tets_ = 0, n_infinite_tets_ = 0;
-  TetId last_tet_ = kNoTet;
-  mutable uint64_t rng_state_ = 0x9E3779B97F4A7C15ull;
-  mutable uint64_t locate_fallbacks_ = 0;
+
+  // Which contents a journal was written on: an id unique in the process,
+  // that moves with the contents and is renewed when they are replaced
+  // (clear, assignment) or copied.
+  class Generation {
+   public:
+    Generation() : id_(next()) {}
+    Generation(const Generation&) : id_(next()) {}
+    Generation(Generation&& o) noexcept : id_(o.id_) { o.id_ = next(); }
+    Generation& operator=(const Generation&) {
+      id_ = next();
+      return *this;
+    }
+    Generation& operator=(Generation&& o) noexcept {
+      id_ = o.id_;
+      o.id_ = next();
+      return *this;
+    }
+    void renew() { id_ = next(); }
+    uint64_t id() const { return id_; }
+
+   private:
+    static uint64_t next() noexcept;
+    uint64_t id_;
+  };
+  Generation generation_;
+  uint64_t changes_ = 0;  // operations that changed the triangulation, for the journals
+
+  mutable Context default_ctx_;  // the compatibility layer's
 };
 
 }  // namespace tessa::triangulation

@@ -1,6 +1,6 @@
 // Private to the triangulation's sources (triangulation layer): what several
-// of them share, the reusable scratch buffers, the small combinatorial tables
-// and the conflict test that the insertion loop inlines.
+// of them share, a context's state and buffers, the small combinatorial
+// tables and the conflict test that the insertion loop inlines.
 #pragma once
 
 #include <algorithm>
@@ -35,8 +35,41 @@ inline bool same_cyclic_order(const VertexId a[3], const VertexId b[3]) {
   return b[(k + 1) % 3] == a[1];
 }
 
-// Reusable buffers: nothing in the insertion loop allocates once they are warm.
-struct Triangulation::Scratch {
+// What a context holds (see Context in triangulation.hpp). One operation at
+// a time uses it; nothing in the insertion loop allocates once the buffers
+// are warm.
+struct Context::State {
+  using TetRecord = Triangulation::TetRecord;
+  static constexpr uint64_t kRngSeed = 0x9E3779B97F4A7C15ull;
+
+  // The last operation's lists: removed() and created(); the cavity search
+  // uses `removed` as its queue.
+  std::vector<TetId> removed, created;
+  std::vector<TetId> undo_origins;  // see undo_origins()
+  // Per tetrahedron slot a visit mark, 0 between operations: each operation
+  // clears the marks it set (they are in cache then). One byte rather than a
+  // 32-bit stamp that needs no clearing: the cavity search's mark lookups
+  // miss the cache less in an array four times denser, which measured faster.
+  std::vector<uint8_t, util::HugePageAllocator<uint8_t>> mark;
+  TetId start = kNoTet;     // where a walk without a hint starts
+  uint64_t rng = kRngSeed;  // xorshift state of the walk's facet order
+  MoveStats move_stats;
+  uint64_t locate_fallbacks = 0;
+
+  // Back to a new state, keeping the buffers' memory.
+  void reset() {
+    removed.clear();
+    created.clear();
+    undo_origins.clear();
+    start = kNoTet;
+    rng = kRngSeed;
+    move_stats = {};
+    locate_fallbacks = 0;
+    journal_valid = false;
+  }
+
+  // insertion
+
   struct Boundary {
     VertexId v[4];    // vertices of the new tetrahedron
     FacetSlot outer;  // the neighbour slot across the boundary facet
@@ -64,7 +97,6 @@ struct Triangulation::Scratch {
   uint32_t edge_stamp = 0;
   std::vector<uint32_t> vertex_stamp;  // per vertex, for hidden-vertex detection
   uint32_t vstamp = 0;
-  std::vector<VertexId> cavity_vertices;
 
   // removal
   struct HoleFacet {
@@ -77,7 +109,8 @@ struct Triangulation::Scratch {
   std::vector<std::pair<uint64_t, uint32_t>> recone_edges;  // (edge, boundary index)
   // The last move's journal, for undo_move(): the vertex, its old point and
   // weight, and the records of the tetrahedra the move deleted (old slot,
-  // its 8 words).
+  // its record). Valid while the triangulation's generation and change count
+  // are still these.
   struct Record {
     TetId slot;
     TetRecord rec;
@@ -87,6 +120,7 @@ struct Triangulation::Scratch {
   Vec3 journal_p;
   double journal_w = 0;
   bool journal_valid = false, journal_insert = false;
+  uint64_t journal_generation = 0, journal_change = 0;
   // A move's insertion step refuses to hide vertices (MoveHiding::refuse).
   bool refuse_hiding = false;
   // A restored facet by its sorted vertex ids; FacetSlot(journal index, facet).
