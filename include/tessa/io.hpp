@@ -17,7 +17,8 @@ namespace tessa {
 // physical groups "subdomain_N" / "patch_N". Numbers are written so that they
 // read back exactly. Throws InputError naming the path for an unknown
 // extension, a file that cannot be written or an inconsistent mesh (array
-// sizes, vertex indices out of range, non-finite coordinates).
+// sizes, vertex indices out of range, an edge with equal ends, non-finite
+// coordinates).
 void write_mesh(const std::string& path, const Mesh& mesh);
 void write_medit(const std::string& path, const Mesh& mesh);
 void write_vtu(const std::string& path, const Mesh& mesh);

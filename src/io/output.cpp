@@ -117,8 +117,16 @@ void check_mesh(const Mesh& mesh, const std::string& context, bool require_finit
       bad_mesh(context, "vertex " + std::to_string(v) + " has a non-finite coordinate");
     }
   }
+  check_size(mesh.edge_curve.size(), mesh.edges.size(), "edge_curve", "edges", context);
   check_indices(mesh.tetrahedra, nv, "tetrahedron", context);
   check_indices(mesh.triangles, nv, "triangle", context);
+  check_indices(mesh.edges, nv, "edge", context);
+  for (size_t i = 0; i < mesh.edges.size(); ++i) {
+    if (mesh.edges[i][0] == mesh.edges[i][1]) {
+      bad_mesh(context, "edge " + std::to_string(i) + " joins vertex " +
+                            std::to_string(mesh.edges[i][0]) + " to itself");
+    }
+  }
 }
 
 }  // namespace tessa::io

@@ -62,9 +62,9 @@ class OutputFile {
 
 // Throws InputError, its message starting with `context` (for a writer
 // "cannot write 'PATH'"), unless the mesh is consistent: its per-element
-// arrays match the elements, every index names a vertex and (when
-// `require_finite`) every coordinate is finite. vertex_dimension and
-// vertex_index may be empty (then read as 0).
+// arrays match the elements, every index names a vertex, every edge joins two
+// different vertices and (when `require_finite`) every coordinate is finite.
+// vertex_dimension and vertex_index may be empty (then read as 0).
 void check_mesh(const Mesh& mesh, const std::string& context, bool require_finite = true);
 
 // The context of a writer's errors: "cannot write 'PATH'".

@@ -4,13 +4,16 @@
 // middle plane and 2 above, with the 48 boundary triangles (patch 1..6 by box
 // side) and the 8 interface triangles on the middle plane (patch 7). Every other
 // boundary triangle is stored the other way round (reversed, sides {0, s}) so
-// that writers must honour triangle_sides rather than assume [1] == 0.
+// that writers must honour triangle_sides rather than assume [1] == 0. Its
+// eight box corners have dimension 0, so the writers see corners, though the
+// mesh has no curve edges; cube_block_curves_mesh below adds curves.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <map>
+#include <utility>
 #include <vector>
 
 #include "tessa/mesh.hpp"
@@ -119,6 +122,30 @@ inline Mesh cube_block_mesh() {
   m.times.optimize = 0.75;
   m.times.extract = 0.125;
   m.times.total = 3.125;
+  return m;
+}
+
+// The same block with sharp features: two curves along box edges that start
+// at the grid origin, curve 2 along x (ending at a second corner) and curve 5
+// along y, stored interleaved and some edges reversed; corners 3 (the origin)
+// and 8 (the far end of curve 2). Labels are not 1, 2, ... so that a writer
+// that numbers them instead of keeping them is caught. Every other vertex is a
+// surface vertex (each lies on a triangle), so that a medit round trip gives
+// back every vertex array as it is.
+inline Mesh cube_block_curves_mesh() {
+  Mesh m = cube_block_mesh();
+  std::fill(m.vertex_dimension.begin(), m.vertex_dimension.end(), int8_t(2));
+  // Grid ids: i + 3 j + 9 k.
+  m.edges = {{0, 1}, {0, 3}, {2, 1}, {6, 3}};
+  m.edge_curve = {2, 5, 2, 5};
+  for (const auto& [v, curve] : {std::pair<uint32_t, int32_t>{1, 2}, {3, 5}, {6, 5}}) {
+    m.vertex_dimension[v] = 1;
+    m.vertex_index[v] = curve;
+  }
+  for (const auto& [v, corner] : {std::pair<uint32_t, int32_t>{0, 3}, {2, 8}}) {
+    m.vertex_dimension[v] = 0;
+    m.vertex_index[v] = corner;
+  }
   return m;
 }
 

@@ -404,6 +404,34 @@ TEST(WriteMesh, InconsistentMeshIsRejected) {
   }
 }
 
+TEST(WriteMesh, InconsistentEdgesAreRejected) {
+  ScratchDir dir("io_bad_edges");
+  {
+    Mesh m = cube_block_curves_mesh();
+    m.edge_curve.pop_back();
+    expect_input_error([&] { write_mesh(dir.file("bad.mesh"), m); },
+                       "edge_curve has 3 entries for 4 edges");
+  }
+  {
+    Mesh m = cube_block_curves_mesh();
+    m.edges[2][1] = 27;
+    expect_input_error([&] { write_mesh(dir.file("bad.vtu"), m); },
+                       "edge 2 has vertex 27 but the mesh has 27 vertices");
+  }
+  {
+    Mesh m = cube_block_curves_mesh();
+    m.edges[1] = {4, 4};
+    expect_input_error([&] { write_mesh(dir.file("bad.msh"), m); },
+                       "edge 1 joins vertex 4 to itself");
+    EXPECT_THROW(quality(m), InputError);
+  }
+  {
+    Mesh m = cube_block_curves_mesh();
+    m.edges.push_back({5, 6});  // no curve for it
+    expect_input_error([&] { write_mesh(dir.file("bad.off"), m); }, "edge_curve");
+  }
+}
+
 TEST(WriteMesh, OptionalVertexArraysAndEmptyMeshes) {
   ScratchDir dir("io_empty");
   Mesh m = cube_block_mesh();
