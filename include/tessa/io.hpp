@@ -12,7 +12,8 @@ namespace tessa {
 // Writes the mesh in the format its extension names (case-insensitive):
 // .mesh (medit ASCII, version 2), .vtu (VTK XML, inline base64 binary), .msh
 // (Gmsh 4.1 ASCII), .off (the boundary surface only, oriented outward).
-// Labels travel with the elements: medit references, VTU cell data
+// Labels travel with the elements: medit references (curve edges in Edges,
+// the vertices of dimension 0 listed in Corners), VTU cell data
 // "subdomain" and "patch" (point data "dimension", "feature_index"), Gmsh
 // physical groups "subdomain_N" / "patch_N". Numbers are written so that they
 // read back exactly. Throws InputError naming the path for an unknown

@@ -129,4 +129,12 @@ void check_mesh(const Mesh& mesh, const std::string& context, bool require_finit
   }
 }
 
+std::vector<uint32_t> corners(const Mesh& mesh) {
+  std::vector<uint32_t> out;
+  for (size_t v = 0; v < mesh.vertex_dimension.size(); ++v) {
+    if (mesh.vertex_dimension[v] == 0) out.push_back(uint32_t(v));
+  }
+  return out;
+}
+
 }  // namespace tessa::io

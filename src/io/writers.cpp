@@ -41,7 +41,13 @@ void write_mesh(const std::string& path, const Mesh& mesh) {
 }
 
 // Medit ASCII, version 2 (double precision). References: the feature index of
-// each vertex, the patch of each triangle, the subdomain of each tetrahedron.
+// each vertex (a corner's is its index), the curve of each edge, the patch of
+// each triangle, the subdomain of each tetrahedron; Corners lists the
+// vertices of dimension 0. Sections come in the order of libMeshb's keyword
+// codes (Vertices 4, Edges 5, Triangles 6, Tetrahedra 8, Corners 13), as the
+// tools built on it write them; readers find sections by keyword, and those
+// that read in one pass (meshio, read_medit) only need Vertices first. Edges
+// and Corners appear only when there are some.
 void write_medit(const std::string& path, const Mesh& mesh) {
   io::check_mesh(mesh, io::write_context(path));
   io::OutputFile out(path);
@@ -51,6 +57,13 @@ void write_medit(const std::string& path, const Mesh& mesh) {
     const Vec3& p = mesh.vertices[v];
     out.put(p.x).put(' ').put(p.y).put(' ').put(p.z).put(' ').put(io::vertex_index(mesh, v));
     out.put('\n');
+  }
+  if (!mesh.edges.empty()) {
+    out.put("Edges\n").put(mesh.edges.size()).put('\n');
+    for (size_t i = 0; i < mesh.edges.size(); ++i) {
+      for (uint32_t v : mesh.edges[i]) out.put(v + uint64_t(1)).put(' ');
+      out.put(mesh.edge_curve[i]).put('\n');
+    }
   }
   if (!mesh.triangles.empty()) {
     out.put("Triangles\n").put(mesh.triangles.size()).put('\n');
@@ -65,6 +78,11 @@ void write_medit(const std::string& path, const Mesh& mesh) {
       for (uint32_t v : mesh.tetrahedra[i]) out.put(v + uint64_t(1)).put(' ');
       out.put(mesh.tetrahedron_subdomain[i]).put('\n');
     }
+  }
+  const std::vector<uint32_t> corners = io::corners(mesh);
+  if (!corners.empty()) {
+    out.put("Corners\n").put(corners.size()).put('\n');
+    for (uint32_t v : corners) out.put(v + uint64_t(1)).put('\n');
   }
   out.put("End\n");
   out.close();

@@ -6,8 +6,14 @@ Usage: read_back.py FILE...
 
 Per file:
   points        coordinates as read
-  cells         {"tetra": [[...]], "triangle": [[...]]}, blocks of one type joined
-  cell_data     {name: {type: [...]}}, joined the same way
+  cells         {"tetra": [[...]], "triangle": [[...]], "line": [[...]],
+                "vertex": [[...]]} (the types the file has), blocks of one
+                type joined; lines are the curve edges, vertex cells the
+                corners (Gmsh; medit's Corners section is not a cell type for
+                meshio, VTU has no corner cells)
+  cell_data     {name: {type: [...]}}, joined the same way: the labels of each
+                type (medit:ref, VTU "subdomain" / "patch" / "curve",
+                gmsh:physical and gmsh:geometrical)
   point_data    {name: [...]}
   field_data    {name: [...]} (Gmsh physical names: [tag, dim])
   tetra_volume_min   smallest signed volume (positive for positive tetrahedra)
@@ -17,6 +23,8 @@ Per file:
   directed_edges_paired   every directed triangle edge has exactly one reverse
                      (a closed, consistently oriented surface)
   enclosed_volume    sum of a . (b x c) / 6 over the triangles
+  lines_on_triangles every line cell joins two vertices of one triangle (the
+                     curve edges lie on the surface), when there are both
 """
 import json
 import sys
@@ -72,6 +80,15 @@ def surface_checks(points, tris):
     return paired, volume
 
 
+def lines_on_triangles(lines, tris):
+    edges = set()
+    for tri in tris:
+        for i in range(3):
+            a, b = int(tri[i]), int(tri[(i + 1) % 3])
+            edges.add((min(a, b), max(a, b)))
+    return all((min(int(a), int(b)), max(int(a), int(b))) in edges for a, b in lines)
+
+
 def describe(path):
     mesh = meshio.read(path)
     points = np.asarray(mesh.points, dtype=float)
@@ -95,6 +112,9 @@ def describe(path):
             out["triangle_sides"] = triangle_sides(points, tets, cell_data[label]["tetra"], tris)
     if tris is not None and len(tris):
         out["directed_edges_paired"], out["enclosed_volume"] = surface_checks(points, tris)
+    lines = cells.get("line")
+    if lines is not None and tris is not None:
+        out["lines_on_triangles"] = lines_on_triangles(lines, tris)
     return out
 
 

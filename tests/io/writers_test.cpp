@@ -97,14 +97,27 @@ void expect_sides_match(const JsonValue& file, const Mesh& mesh) {
   EXPECT_EQ(got, expected);
 }
 
+// The test meshes: how to make one and the name of its files.
+struct CubeBlock {
+  static Mesh make() { return cube_block_mesh(); }
+  static constexpr const char* kName = "cube_block";
+  static constexpr const char* kDir = "io_writers";
+};
+struct CubeBlockCurves {
+  static Mesh make() { return cube_block_curves_mesh(); }
+  static constexpr const char* kName = "cube_curves";
+  static constexpr const char* kDir = "io_writers_curves";
+};
+
 // The mesh is written once per test suite, in every format; the read-back
 // script runs once, when a test first needs it (ctest runs each test in its
 // own process, so tests that only read the files do not pay for Python).
-class WrittenMesh : public ::testing::Test {
+template <class Made>
+class Written : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = std::make_unique<ScratchDir>("io_writers");
-    mesh_ = std::make_unique<Mesh>(cube_block_mesh());
+    dir_ = std::make_unique<ScratchDir>(Made::kDir);
+    mesh_ = std::make_unique<Mesh>(Made::make());
     for (const char* ext : kFormats) write_mesh(path(ext), *mesh_);
   }
   static void TearDownTestSuite() {
@@ -112,7 +125,9 @@ class WrittenMesh : public ::testing::Test {
     mesh_.reset();
     dir_.reset();
   }
-  static std::string path(const std::string& ext) { return dir_->file("cube_block." + ext); }
+  static std::string path(const std::string& ext) {
+    return dir_->file(std::string(Made::kName) + "." + ext);
+  }
   const Mesh& mesh() const { return *mesh_; }
 
   // Empty when the read-back is available, else why not.
@@ -142,6 +157,8 @@ class WrittenMesh : public ::testing::Test {
   static inline std::unique_ptr<JsonValue> back_;
   static inline std::string problem_;
 };
+using WrittenMesh = Written<CubeBlock>;
+using WrittenCurves = Written<CubeBlockCurves>;
 
 #define REQUIRE_READ_BACK() \
   if (!read_back_problem().empty()) FAIL() << read_back_problem()
@@ -167,6 +184,49 @@ TEST_F(WrittenMesh, MeditTextIsExactAndPlain) {
   EXPECT_NE(text.find("\nTetrahedra\n48\n"), std::string::npos);
   EXPECT_NE(text.find("0.3333333333333333 "), std::string::npos);  // 1/3, all digits
   EXPECT_EQ(text.substr(text.size() - 5), "\nEnd\n");
+}
+
+// The cube block's eight box corners have dimension 0: a Corners section,
+// and no Edges (the mesh has no curve edges).
+TEST_F(WrittenMesh, MeditListsTheCorners) {
+  const std::string text = read_text(path("mesh"));
+  EXPECT_EQ(text.find("Edges"), std::string::npos);
+  const std::string corners = "\nCorners\n8\n1\n3\n7\n9\n19\n21\n25\n27\nEnd\n";
+  ASSERT_GT(text.size(), corners.size());
+  EXPECT_EQ(text.substr(text.size() - corners.size()), corners);
+}
+
+TEST_F(WrittenCurves, MeditHasEdgesAndCorners) {
+  const std::string text = read_text(path("mesh"));
+  // libMeshb's keyword order: Vertices, Edges, Triangles, Tetrahedra, Corners.
+  EXPECT_EQ(text.rfind("MeshVersionFormatted 2\nDimension 3\nVertices\n27\n", 0), 0u);
+  const size_t edges = text.find("\nEdges\n4\n1 2 2\n1 4 5\n3 2 2\n7 4 5\nTriangles\n56\n");
+  EXPECT_NE(edges, std::string::npos) << text.substr(0, 2000);
+  const size_t tetrahedra = text.find("\nTetrahedra\n48\n");
+  EXPECT_LT(edges, tetrahedra);
+  const std::string corners = "\nCorners\n2\n1\n3\nEnd\n";
+  EXPECT_EQ(text.find(corners), text.size() - corners.size());
+  EXPECT_LT(tetrahedra, text.size() - corners.size());
+  // The corners' references are their indices.
+  EXPECT_NE(text.find("\n0.3333333333333333 -0.2857142857142857 0.0003333333333333333 3\n"),
+            std::string::npos);
+}
+
+TEST_F(WrittenCurves, MeditReadsBackWithMeshio) {
+  REQUIRE_READ_BACK();
+  const JsonValue& f = back("mesh");
+  expect_same_points(f["points"], mesh());
+  const JsonValue& ref = f["cell_data"]["medit:ref"];
+  EXPECT_EQ(labeled_from_json<2>(f["cells"]["line"], ref["line"]),
+            labeled_from_mesh(mesh().edges, mesh().edge_curve));
+  EXPECT_EQ(labeled_from_json<4>(f["cells"]["tetra"], ref["tetra"]),
+            labeled_from_mesh(mesh().tetrahedra, mesh().tetrahedron_subdomain));
+  EXPECT_EQ(labeled_from_json<3>(f["cells"]["triangle"], ref["triangle"]),
+            labeled_from_mesh(mesh().triangles, mesh().triangle_patch));
+  std::vector<int64_t> refs(mesh().vertex_index.begin(), mesh().vertex_index.end());
+  EXPECT_EQ(numbers(f["point_data"]["medit:ref"]), refs);
+  EXPECT_TRUE(f["lines_on_triangles"].boolean);
+  expect_sides_match(f, mesh());
 }
 
 TEST_F(WrittenMesh, VtuReadsBackWithMeshio) {
@@ -430,6 +490,21 @@ TEST(WriteMesh, InconsistentEdgesAreRejected) {
     m.edges.push_back({5, 6});  // no curve for it
     expect_input_error([&] { write_mesh(dir.file("bad.off"), m); }, "edge_curve");
   }
+}
+
+// Without curve edges and vertices of dimension 0 the files are what they
+// were before Tessa wrote features: no section, cell or entity for them.
+TEST(WriteMesh, NoFeaturesNoFeatureSections) {
+  ScratchDir dir("io_no_features");
+  Mesh m = cube_block_mesh();
+  std::replace(m.vertex_dimension.begin(), m.vertex_dimension.end(), int8_t(0), int8_t(1));
+  write_medit(dir.file("a.mesh"), m);
+  const std::string text = read_text(dir.file("a.mesh"));
+  EXPECT_EQ(text.find("Edges"), std::string::npos);
+  EXPECT_EQ(text.find("Corners"), std::string::npos);
+  m.vertex_dimension.clear();  // no dimensions: no corners either
+  write_medit(dir.file("b.mesh"), m);
+  EXPECT_EQ(read_text(dir.file("b.mesh")), text);
 }
 
 TEST(WriteMesh, OptionalVertexArraysAndEmptyMeshes) {
