@@ -27,18 +27,22 @@ void write_msh(const std::string& path, const Mesh& mesh);
 void write_off(const std::string& path, const Mesh& mesh);
 
 // Reads a medit .mesh file (ASCII; as write_medit writes it, and the common
-// subset other tools write: Vertices, Triangles, Tetrahedra with references;
-// the other well-known sections (Edges, Corners, Normals, ...) are skipped,
-// an unknown keyword is an error; docs/formats.md has the list). Tetrahedra
-// keep their reference as subdomain (a reference <= 0 becomes 1), triangles
-// theirs as patch, and the triangle sides are recovered from the tetrahedra
-// on each side. A vertex of a triangle gets dimension 2 and its reference as
-// index, any other vertex dimension 3 (and when its reference is 0, the
-// subdomain of a tetrahedron around it); weights are 0 (medit has no place
-// for them). Tetrahedra are reoriented positively. Throws InputError naming
-// the path and the line for an unreadable file, a malformed or truncated
-// section, an index out of range, a non-finite coordinate or a tetrahedron
-// with a repeated vertex.
+// subset other tools write: Vertices, Edges, Triangles, Tetrahedra with
+// references, and Corners; the other well-known sections (Normals, Ridges,
+// ...) are skipped, an unknown keyword is an error; docs/formats.md has the
+// list). Tetrahedra keep their reference as subdomain (a reference <= 0
+// becomes 1), triangles theirs as patch, edges theirs as curve, and the
+// triangle sides are recovered from the tetrahedra on each side. A vertex
+// gets its dimension from the first of these that lists it: Corners (0, its
+// reference as index), an edge (1, the edge's curve as index; the smallest
+// curve when its edges have several), a triangle (2, its reference), none (3,
+// its reference, or when that is 0 the subdomain of a tetrahedron around it).
+// So in a file with Edges but no Corners, as other tools write them, the edge
+// vertices are curve vertices. Weights are 0 (medit has no place for them).
+// Tetrahedra are reoriented positively. Throws InputError naming the path and
+// the line for an unreadable file, a malformed or truncated section, an index
+// out of range, a non-finite coordinate or an edge or tetrahedron with a
+// repeated vertex.
 Mesh read_medit(const std::string& path);
 
 // Shape quality of the tetrahedra. Angle and ratio figures are NaN when the

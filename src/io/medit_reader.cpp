@@ -99,8 +99,6 @@ struct SkippedSection {
   int record_size;
 };
 constexpr SkippedSection kSkipped[] = {
-    {"Edges", 3},
-    {"Corners", 1},
     {"RequiredVertices", 1},
     {"Ridges", 1},
     {"RequiredEdges", 1},
@@ -222,6 +220,9 @@ class Tokenizer {
 struct RawMesh {
   std::vector<Vec3> vertices;
   std::vector<int32_t> vertex_ref;
+  std::vector<std::array<uint32_t, 2>> edges;
+  std::vector<int32_t> edge_ref;
+  std::vector<uint32_t> corners;
   std::vector<std::array<uint32_t, 3>> triangles;
   std::vector<int32_t> triangle_ref;
   std::vector<std::array<uint32_t, 4>> tetrahedra;
@@ -241,6 +242,10 @@ class MeditParser {
         dimension();
       } else if (same_keyword(key, "Vertices")) {
         vertices();
+      } else if (same_keyword(key, "Edges")) {
+        elements<2>("Edges", "edge", raw_.edges, raw_.edge_ref);
+      } else if (same_keyword(key, "Corners")) {
+        corners();
       } else if (same_keyword(key, "Triangles")) {
         elements<3>("Triangles", "triangle", raw_.triangles, raw_.triangle_ref);
       } else if (same_keyword(key, "Tetrahedra")) {
@@ -304,28 +309,49 @@ class MeditParser {
   void elements(const char* section, const char* kind, std::vector<std::array<uint32_t, N>>& out,
                 std::vector<int32_t>& refs) {
     const size_t n = count(section, int(N) + 1, out, refs);
-    const uint64_t nv = raw_.vertices.size();
     for (size_t i = 0; i < n; ++i) {
       std::array<uint32_t, N> e{};
-      for (size_t k = 0; k < N; ++k) {
-        const auto v = in_.number<int64_t>(Where{section, i, n});
-        if (v < 1 || uint64_t(v) > nv) {
-          in_.fail(std::string(kind) + " " + std::to_string(out.size() + 1) + ": vertex index " +
-                   std::to_string(v) + " out of range 1.." + std::to_string(nv));
+      for (size_t k = 0; k < N; ++k) e[k] = vertex(Where{section, i, n}, kind, out.size() + 1);
+      // An edge or a tetrahedron with a repeated vertex is no element (and
+      // check_mesh refuses such an edge); triangles are read as they are.
+      if constexpr (N != 3) {
+        bool repeated = false;
+        for (size_t a = 0; a < N; ++a) {
+          for (size_t b = a + 1; b < N; ++b) repeated = repeated || e[a] == e[b];
         }
-        e[k] = uint32_t(v - 1);
-      }
-      if constexpr (N == 4) {
-        if (e[0] == e[1] || e[0] == e[2] || e[0] == e[3] || e[1] == e[2] || e[1] == e[3] ||
-            e[2] == e[3]) {
-          in_.fail("tetrahedron " + std::to_string(out.size() + 1) + " has a repeated vertex (" +
-                   std::to_string(e[0] + 1) + " " + std::to_string(e[1] + 1) + " " +
-                   std::to_string(e[2] + 1) + " " + std::to_string(e[3] + 1) + ")");
+        if (repeated) {
+          std::string list;
+          for (size_t k = 0; k < N; ++k) {
+            if (k != 0) list += ' ';
+            list += std::to_string(e[k] + 1);
+          }
+          in_.fail(std::string(kind) + " " + std::to_string(out.size() + 1) +
+                   " has a repeated vertex (" + list + ")");
         }
       }
       out.push_back(e);
       refs.push_back(in_.number<int32_t>(Where{section, i, n}));
     }
+  }
+
+  // Corners: one vertex index a record, no reference.
+  void corners() {
+    const size_t n = count("Corners", 1, raw_.corners);
+    for (size_t i = 0; i < n; ++i) {
+      raw_.corners.push_back(vertex(Where{"Corners", i, n}, "corner", raw_.corners.size() + 1));
+    }
+  }
+
+  // A 1-based vertex index of element `element` (1-based) of that kind, as
+  // a 0-based vertex; it must name a vertex read so far.
+  uint32_t vertex(const Where& where, const char* kind, size_t element) {
+    const auto v = in_.number<int64_t>(where);
+    const uint64_t nv = raw_.vertices.size();
+    if (v < 1 || uint64_t(v) > nv) {
+      in_.fail(std::string(kind) + " " + std::to_string(element) + ": vertex index " +
+               std::to_string(v) + " out of range 1.." + std::to_string(nv));
+    }
+    return uint32_t(v - 1);
   }
 
   void skip_section(std::string_view key) {
@@ -428,10 +454,28 @@ Mesh build(RawMesh&& raw) {
     if (s <= 0) s = 1;
   }
 
-  // Vertices: on the surface when a triangle uses them; a volume vertex
+  // Vertices: the dimension of the lowest feature that lists them. On the
+  // surface when a triangle uses them (index: their reference), on a curve
+  // when an edge does (index: the smallest curve of their edges), a corner
+  // when Corners lists them (index: their reference again). A volume vertex
   // without a reference takes the subdomain of a tetrahedron around it.
+  std::vector<uint8_t> on_triangle(nv, 0);
   for (const auto& f : raw.triangles) {
-    for (uint32_t v : f) m.vertex_dimension[v] = 2;
+    for (uint32_t v : f) {
+      m.vertex_dimension[v] = 2;
+      on_triangle[v] = 1;
+    }
+  }
+  for (size_t e = 0; e < raw.edges.size(); ++e) {
+    for (uint32_t v : raw.edges[e]) {
+      int32_t& index = m.vertex_index[v];
+      if (m.vertex_dimension[v] != 1 || raw.edge_ref[e] < index) index = raw.edge_ref[e];
+      m.vertex_dimension[v] = 1;
+    }
+  }
+  for (uint32_t v : raw.corners) {
+    m.vertex_dimension[v] = 0;
+    m.vertex_index[v] = raw.vertex_ref[v];
   }
   for (size_t t = 0; t < m.tetrahedra.size(); ++t) {
     for (uint32_t v : m.tetrahedra[t]) {
@@ -439,6 +483,8 @@ Mesh build(RawMesh&& raw) {
         m.vertex_index[v] = m.tetrahedron_subdomain[t];
     }
   }
+  m.edges = std::move(raw.edges);
+  m.edge_curve = std::move(raw.edge_ref);
 
   // Triangle sides: the tetrahedron behind each triangle (its normal points
   // away from it) and the one in front.
@@ -450,11 +496,10 @@ Mesh build(RawMesh&& raw) {
     const TriangleTable table(m.triangles);
     // Only a face with every vertex on a triangle can be one: most
     // tetrahedra need no look-up at all.
-    const auto on_triangle = [&](uint32_t v) { return m.vertex_dimension[v] == 2; };
     for (size_t t = 0; t < m.tetrahedra.size(); ++t) {
       const auto& q = m.tetrahedra[t];
-      const bool on[4] = {on_triangle(q[0]), on_triangle(q[1]), on_triangle(q[2]),
-                          on_triangle(q[3])};
+      const bool on[4] = {on_triangle[q[0]] != 0, on_triangle[q[1]] != 0, on_triangle[q[2]] != 0,
+                          on_triangle[q[3]] != 0};
       if (on[0] + on[1] + on[2] + on[3] < 3) continue;
       for (const auto& face : kOutwardFace) {
         if (!on[face[0]] || !on[face[1]] || !on[face[2]]) continue;

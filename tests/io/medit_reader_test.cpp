@@ -95,6 +95,20 @@ void expect_bad_file(const std::string& text, int line, const std::string& what)
   expect_input_error([&] { read_medit(path); }, {path, "line " + std::to_string(line) + ":", what});
 }
 
+TEST(ReadMedit, CurvesAndCornersRoundTrip) {
+  ScratchDir dir("io_medit_curves");
+  const std::string path = dir.file("curves.mesh");
+  const Mesh m = cube_block_curves_mesh();
+  write_medit(path, m);
+  const Mesh r = read_medit(path);
+  EXPECT_EQ(r.edges, m.edges);  // in order, each as it was turned
+  EXPECT_EQ(r.edge_curve, m.edge_curve);
+  EXPECT_EQ(r.vertex_dimension, m.vertex_dimension);
+  EXPECT_EQ(r.vertex_index, m.vertex_index);
+  EXPECT_EQ(tet_set(r), tet_set(m));
+  EXPECT_EQ(triangle_set(r), triangle_set(m));  // sides found around corner and curve vertices
+}
+
 TEST(ReadMedit, HandMadeMeshRoundTrips) {
   ScratchDir dir("io_medit_cube");
   const std::string path = dir.file("cube.mesh");
@@ -115,8 +129,11 @@ TEST(ReadMedit, HandMadeMeshRoundTrips) {
     EXPECT_GT(r.triangle_sides[i][0], 0) << i;
     EXPECT_GT(r.triangle_sides[i][0], r.triangle_sides[i][1]) << i;
   }
-  // Every vertex is on a triangle (the middle one on the interface).
-  EXPECT_EQ(r.vertex_dimension, std::vector<int8_t>(27, 2));
+  // Every vertex is on a triangle (the middle one on the interface); the
+  // eight box corners (dimension 0) are listed in Corners and stay corners.
+  for (size_t v = 0; v < m.vertices.size(); ++v)
+    EXPECT_EQ(r.vertex_dimension[v], m.vertex_dimension[v] == 0 ? 0 : 2) << v;
+  EXPECT_TRUE(r.edges.empty());
   EXPECT_EQ(r.stop_reason, StopReason::done);
   EXPECT_TRUE(r.optimization.empty());
 }
@@ -241,6 +258,42 @@ TEST(ReadMedit, InterfaceTriangleSeenFromTheLargerLabel) {
   }
 }
 
+TEST(ReadMedit, VertexDimensionFromTheLowestFeature) {
+  // Vertex 1 a corner on edges, 2 on edges of curves 6 and 3 and on the
+  // triangle, 3 on curve 3 and the triangle, 4 on curve 8 only, 5 on the
+  // triangle only, 6 in the volume.
+  const Mesh m = read_text_mesh(
+      "MeshVersionFormatted 2\nDimension 3\nVertices\n6\n"
+      "0 0 0 11\n1 0 0 12\n0 1 0 13\n0 0 1 14\n1 1 0 15\n1 1 1 0\n"
+      "Edges\n4\n1 2 6\n3 2 3\n3 4 8\n1 4 8\n"
+      "Triangles\n2\n1 3 2 9\n2 3 5 9\n"
+      "Tetrahedra\n2\n1 2 3 4 4\n2 5 3 6 2\n"
+      "Corners\n1\n1\nEnd\n");
+  EXPECT_EQ(m.vertex_dimension, (std::vector<int8_t>{0, 1, 1, 1, 2, 3}));
+  EXPECT_EQ(m.vertex_index, (std::vector<int32_t>{11, 3, 3, 8, 15, 2}));
+  EXPECT_EQ(m.edges, (std::vector<std::array<uint32_t, 2>>{{0, 1}, {2, 1}, {2, 3}, {0, 3}}));
+  EXPECT_EQ(m.edge_curve, (std::vector<int32_t>{6, 3, 8, 8}));
+  // The triangle on the face of the first tetrahedron still finds it, its
+  // vertices being on curves and a corner.
+  EXPECT_EQ(m.triangle_sides[0], (std::array<int32_t, 2>{4, 0}));
+}
+
+TEST(ReadMedit, EdgesWithoutCornersMakeCurveVertices) {
+  // Another tool's file: boundary edges with reference 0, no Corners. Only
+  // the edge vertices differ from a file without the Edges section.
+  const std::string head = std::string(kOneTet) + "Triangles\n2\n1 3 2 4\n1 2 4 5\n";
+  const std::string tail = "Tetrahedra\n1\n1 2 3 4 1\nEnd\n";
+  const Mesh plain = read_text_mesh(head + tail);
+  const Mesh m = read_text_mesh(head + "Edges 2\n1 2 0\n2 3 0\n" + tail);
+  EXPECT_EQ(plain.vertex_dimension, (std::vector<int8_t>{2, 2, 2, 2}));
+  EXPECT_EQ(m.vertex_dimension, (std::vector<int8_t>{1, 1, 1, 2}));
+  EXPECT_EQ(m.vertex_index, plain.vertex_index);  // references 0, curves 0
+  EXPECT_EQ(m.edge_curve, (std::vector<int32_t>{0, 0}));
+  EXPECT_EQ(m.triangles, plain.triangles);
+  EXPECT_EQ(m.triangle_sides, plain.triangle_sides);
+  EXPECT_EQ(m.tetrahedra, plain.tetrahedra);
+}
+
 TEST(ReadMedit, FreeFormatSyntax) {
   // Keywords in any case, comments, tokens spread over lines, CR LF, signs
   // and exponents, Dimension's value on the next line, sections Tessa does
@@ -249,9 +302,9 @@ TEST(ReadMedit, FreeFormatSyntax) {
       "# written by some other tool\r\n"
       "meshversionformatted\r\n  1 # single precision\r\n"
       "DIMENSION\n\n3\n"
-      "Corners 1 1\n"
       "vertices # four of them\n4\n"
       "0.0 0 0e0 1\n+1 0 0 2   0 1.0E+0\n 0 0 \n0 -0 1e-0 1\n"
+      "Corners 1 1\n"
       "RequiredVertices 2 1 2\n"
       "Edges 2\n1 2 1\n2 3\n1\nRidges 1 1 RequiredEdges 1 2\n"
       "Normals 1 0.5 -0.5 1e-3\nNormalAtVertices 1 1 1\n"
@@ -263,7 +316,12 @@ TEST(ReadMedit, FreeFormatSyntax) {
   EXPECT_EQ(m.vertices[1], (Vec3{1, 0, 0}));
   EXPECT_EQ(m.vertices[2], (Vec3{0, 1, 0}));
   EXPECT_EQ(m.vertices[3], (Vec3{0, -0.0, 1}));
-  EXPECT_EQ(m.vertex_index, (std::vector<int32_t>{1, 2, 0, 1}));
+  // Vertex 1 a corner (its reference), 2 and 3 on curve 1 (the edges'
+  // reference), 4 in the volume (its reference).
+  EXPECT_EQ(m.vertex_dimension, (std::vector<int8_t>{0, 1, 1, 3}));
+  EXPECT_EQ(m.vertex_index, (std::vector<int32_t>{1, 1, 1, 1}));
+  EXPECT_EQ(m.edges, (std::vector<std::array<uint32_t, 2>>{{0, 1}, {1, 2}}));
+  EXPECT_EQ(m.edge_curve, (std::vector<int32_t>{1, 1}));
   ASSERT_EQ(m.tetrahedra.size(), 1u);
   EXPECT_EQ(m.tetrahedron_subdomain[0], 1);  // reference -2
   EXPECT_EQ(m.triangle_patch, (std::vector<int32_t>{6}));
@@ -334,20 +392,45 @@ TEST(ReadMedit, MalformedFilesNameTheLine) {
                   "tetrahedron 2 has a repeated vertex (1 2 2 4)");
 }
 
+TEST(ReadMedit, MalformedEdgesAndCornersNameTheLine) {
+  const std::string v = kOneTet;  // eight lines, four vertices
+  expect_bad_file(v + "Edges\n2\n1 2 1\n4 5 1\n", 12, "edge 2: vertex index 5 out of range 1..4");
+  expect_bad_file(v + "Edges\n1\n0 2 1\n", 11, "edge 1: vertex index 0 out of range 1..4");
+  expect_bad_file(v + "Edges\n2\n1 2 1\n3 3 1\n", 12, "edge 2 has a repeated vertex (3 3)");
+  expect_bad_file(v + "Edges\n2\n1 2 1\nTriangles 1 1 2 3 1\n", 12,
+                  "truncated: 'Triangles' in Edges record 2 of 2");
+  expect_bad_file(v + "Edges\n1\n1 2\n", 11, "truncated: the file ends in Edges record 1 of 1");
+  expect_bad_file(v + "Edges\n1\n1 2 x\n", 11, "truncated: 'x' in Edges record 1 of 1");
+  expect_bad_file(v + "Edges\n1\n1 2 0.5\n", 11, "bad number '0.5' in Edges record 1 of 1");
+  expect_bad_file(v + "Edges\n-1\n", 10, "bad number '-1' in Edges count");
+  expect_bad_file("MeshVersionFormatted 2\nDimension 3\nEdges\n1\n1 2 1\n", 5,
+                  "edge 1: vertex index 1 out of range 1..0");
+  expect_bad_file(v + "Corners\n3\n1\n4\n\n5\n", 14, "corner 3: vertex index 5 out of range 1..4");
+  expect_bad_file(v + "Corners\n1\n-2\n", 11, "corner 1: vertex index -2 out of range 1..4");
+  expect_bad_file(v + "Corners\n3\n1\n2\n", 12,
+                  "truncated: the file ends in Corners record 3 of 3");
+  expect_bad_file(v + "Corners\n2\n1\nEnd\n", 12, "truncated: 'End' in Corners record 2 of 2");
+  expect_bad_file(v + "Corners\n1\n1.5\n", 11, "bad number '1.5' in Corners record 1 of 1");
+  expect_bad_file(v + "Corners\n", 9, "truncated: the file ends in Corners count");
+  // Corners before the vertices they name.
+  expect_bad_file("MeshVersionFormatted 2\nDimension 3\nCorners 1 1\nVertices 1 0 0 0 1\n", 3,
+                  "corner 1: vertex index 1 out of range 1..0");
+}
+
 // Random damage to a valid file (bytes changed, removed, duplicated, cut
 // off): every read either succeeds with a consistent mesh or throws
 // InputError; nothing else (a crash, another exception) is allowed. Run it
 // under the sanitizers (TESSA_SANITIZE) to catch out-of-bounds reads.
-TEST(ReadMedit, DamagedFilesGiveInputErrors) {
+// Counts the reads that succeed and those that throw.
+void damage_and_read(const Mesh& mesh, int trials, size_t& read_ok, size_t& input_errors) {
   ScratchDir dir("io_medit_fuzz");
   const std::string original_path = dir.file("cube.mesh");
-  write_medit(original_path, cube_block_mesh());
+  write_medit(original_path, mesh);
   const std::string original = read_text(original_path);
   const std::string path = dir.file("damaged.mesh");
   const char alphabet[] = "0123456789 \n\t#-+.eEVTa";
   std::mt19937 rng(7);
-  size_t read_ok = 0, input_errors = 0;
-  for (int trial = 0; trial < 1500; ++trial) {
+  for (int trial = 0; trial < trials; ++trial) {
     std::string text = original;
     const int edits = 1 + int(rng() % 4);
     for (int e = 0; e < edits && !text.empty(); ++e) {
@@ -378,9 +461,22 @@ TEST(ReadMedit, DamagedFilesGiveInputErrors) {
       ASSERT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(ReadMedit, DamagedFilesGiveInputErrors) {
+  size_t read_ok = 0, input_errors = 0;
+  damage_and_read(cube_block_mesh(), 1500, read_ok, input_errors);
   // Both outcomes are exercised.
   EXPECT_GT(read_ok, 50u);
   EXPECT_GT(input_errors, 500u);
+}
+
+// The same with Edges and Corners sections to damage.
+TEST(ReadMedit, DamagedCurvesFilesGiveInputErrors) {
+  size_t read_ok = 0, input_errors = 0;
+  damage_and_read(cube_block_curves_mesh(), 1000, read_ok, input_errors);
+  EXPECT_GT(read_ok, 30u);
+  EXPECT_GT(input_errors, 300u);
 }
 
 }  // namespace
