@@ -13,9 +13,10 @@ namespace tessa {
 // .mesh (medit ASCII, version 2), .vtu (VTK XML, inline base64 binary), .msh
 // (Gmsh 4.1 ASCII), .off (the boundary surface only, oriented outward).
 // Labels travel with the elements: medit references (curve edges in Edges,
-// the vertices of dimension 0 listed in Corners), VTU cell data
-// "subdomain" and "patch" (point data "dimension", "feature_index"), Gmsh
-// physical groups "subdomain_N" / "patch_N". Numbers are written so that they
+// the vertices of dimension 0 listed in Corners), VTU cell data "subdomain",
+// "patch" and, with curve edges (line cells), "curve" (point data
+// "dimension", "feature_index"), Gmsh physical groups "subdomain_N" /
+// "patch_N". Numbers are written so that they
 // read back exactly. Throws InputError naming the path for an unknown
 // extension, a file that cannot be written or an inconsistent mesh (array
 // sizes, vertex indices out of range, an edge with equal ends, non-finite

@@ -1,8 +1,10 @@
 // VTK XML UnstructuredGrid output (io layer), inline binary: each data array is
 // base64 of a UInt64 byte count followed by the raw values, in the host's byte
 // order (what VTK itself writes without compression; ParaView and meshio read
-// it). Cells are the tetrahedra, then the surface triangles, so that one file
-// shows both the volume and the boundary/interface patches.
+// it). Cells are the tetrahedra, then the surface triangles, then the curve
+// edges (lines), so that one file shows the volume, the boundary/interface
+// patches and the feature curves. Corners need no cell: point data
+// "dimension" 0 marks them.
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -94,16 +96,19 @@ void data_array(io::OutputFile& out, const char* name, int components, size_t co
 // Connectivity and offsets in the index type T (Int32 when it is enough).
 template <class T>
 void cell_arrays(io::OutputFile& out, const Mesh& mesh) {
-  const size_t nt = mesh.tetrahedra.size(), nf = mesh.triangles.size();
-  data_array<T>(out, "connectivity", 1, 4 * nt + 3 * nf, [&](auto add) {
+  const size_t nt = mesh.tetrahedra.size(), nf = mesh.triangles.size(), ne = mesh.edges.size();
+  data_array<T>(out, "connectivity", 1, 4 * nt + 3 * nf + 2 * ne, [&](auto add) {
     for (const auto& t : mesh.tetrahedra)
       for (uint32_t v : t) add(T(v));
     for (const auto& f : mesh.triangles)
       for (uint32_t v : f) add(T(v));
+    for (const auto& e : mesh.edges)
+      for (uint32_t v : e) add(T(v));
   });
-  data_array<T>(out, "offsets", 1, nt + nf, [&](auto add) {
+  data_array<T>(out, "offsets", 1, nt + nf + ne, [&](auto add) {
     for (size_t i = 1; i <= nt; ++i) add(T(4 * i));
     for (size_t i = 1; i <= nf; ++i) add(T(4 * nt + 3 * i));
+    for (size_t i = 1; i <= ne; ++i) add(T(4 * nt + 3 * nf + 2 * i));
   });
 }
 
@@ -111,15 +116,16 @@ void cell_arrays(io::OutputFile& out, const Mesh& mesh) {
 
 void write_vtu(const std::string& path, const Mesh& mesh) {
   io::check_mesh(mesh, io::write_context(path));
-  const size_t nv = mesh.vertices.size(), nt = mesh.tetrahedra.size(), nf = mesh.triangles.size();
-  constexpr uint8_t kVtkTetra = 10, kVtkTriangle = 5;
+  const size_t nv = mesh.vertices.size(), nt = mesh.tetrahedra.size(), nf = mesh.triangles.size(),
+               ne = mesh.edges.size(), nc = nt + nf + ne;
+  constexpr uint8_t kVtkTetra = 10, kVtkTriangle = 5, kVtkLine = 3;
 
   io::OutputFile out(path);
   out.put(
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"");
   out.put(std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian");
   out.put("\" header_type=\"UInt64\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"");
-  out.put(nv).put("\" NumberOfCells=\"").put(nt + nf).put("\">\n");
+  out.put(nv).put("\" NumberOfCells=\"").put(nc).put("\">\n");
 
   out.put("      <PointData>\n");
   data_array<int32_t>(out, "dimension", 1, nv, [&](auto add) {
@@ -131,16 +137,24 @@ void write_vtu(const std::string& path, const Mesh& mesh) {
   out.put("      </PointData>\n");
 
   // Labels that do not apply to a cell kind are 0: a triangle's "subdomain",
-  // a tetrahedron's "patch".
+  // a tetrahedron's "patch", a line's both, and "curve" (only written when
+  // there are lines) for tetrahedra and triangles.
   out.put("      <CellData>\n");
-  data_array<int32_t>(out, "subdomain", 1, nt + nf, [&](auto add) {
+  data_array<int32_t>(out, "subdomain", 1, nc, [&](auto add) {
     for (int32_t s : mesh.tetrahedron_subdomain) add(s);
-    for (size_t i = 0; i < nf; ++i) add(0);
+    for (size_t i = 0; i < nf + ne; ++i) add(0);
   });
-  data_array<int32_t>(out, "patch", 1, nt + nf, [&](auto add) {
+  data_array<int32_t>(out, "patch", 1, nc, [&](auto add) {
     for (size_t i = 0; i < nt; ++i) add(0);
     for (int32_t p : mesh.triangle_patch) add(p);
+    for (size_t i = 0; i < ne; ++i) add(0);
   });
+  if (ne != 0) {
+    data_array<int32_t>(out, "curve", 1, nc, [&](auto add) {
+      for (size_t i = 0; i < nt + nf; ++i) add(0);
+      for (int32_t c : mesh.edge_curve) add(c);
+    });
+  }
   out.put("      </CellData>\n");
 
   out.put("      <Points>\n");
@@ -155,14 +169,15 @@ void write_vtu(const std::string& path, const Mesh& mesh) {
 
   out.put("      <Cells>\n");
   constexpr uint64_t kInt32Max = uint64_t(std::numeric_limits<int32_t>::max());
-  if (nv <= kInt32Max && 4 * uint64_t(nt) + 3 * uint64_t(nf) <= kInt32Max) {
+  if (nv <= kInt32Max && 4 * uint64_t(nt) + 3 * uint64_t(nf) + 2 * uint64_t(ne) <= kInt32Max) {
     cell_arrays<int32_t>(out, mesh);
   } else {
     cell_arrays<int64_t>(out, mesh);
   }
-  data_array<uint8_t>(out, "types", 1, nt + nf, [&](auto add) {
+  data_array<uint8_t>(out, "types", 1, nc, [&](auto add) {
     for (size_t i = 0; i < nt; ++i) add(kVtkTetra);
     for (size_t i = 0; i < nf; ++i) add(kVtkTriangle);
+    for (size_t i = 0; i < ne; ++i) add(kVtkLine);
   });
   out.put("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
   out.close();

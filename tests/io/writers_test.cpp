@@ -257,6 +257,43 @@ TEST_F(WrittenMesh, VtuIsBase64Binary) {
   EXPECT_NE(text.find("format=\"binary\""), std::string::npos);
 }
 
+TEST_F(WrittenMesh, VtuHasNoLinesWithoutEdges) {
+  const std::string text = read_text(path("vtu"));
+  EXPECT_NE(text.find("NumberOfCells=\"104\""), std::string::npos);
+  EXPECT_EQ(text.find("Name=\"curve\""), std::string::npos);
+}
+
+TEST_F(WrittenCurves, VtuReadsBackWithMeshio) {
+  REQUIRE_READ_BACK();
+  const JsonValue& f = back("vtu");
+  expect_same_points(f["points"], mesh());
+  const JsonValue& cells = f["cells"];
+  const JsonValue& subdomain = f["cell_data"]["subdomain"];
+  const JsonValue& patch = f["cell_data"]["patch"];
+  const JsonValue& curve = f["cell_data"]["curve"];
+  EXPECT_EQ(labeled_from_json<2>(cells["line"], curve["line"]),
+            labeled_from_mesh(mesh().edges, mesh().edge_curve));
+  EXPECT_EQ(labeled_from_json<4>(cells["tetra"], subdomain["tetra"]),
+            labeled_from_mesh(mesh().tetrahedra, mesh().tetrahedron_subdomain));
+  EXPECT_EQ(labeled_from_json<3>(cells["triangle"], patch["triangle"]),
+            labeled_from_mesh(mesh().triangles, mesh().triangle_patch));
+  const size_t nt = mesh().tetrahedra.size(), nf = mesh().triangles.size(),
+               ne = mesh().edges.size();
+  EXPECT_EQ(numbers(curve["tetra"]), std::vector<int64_t>(nt, 0));
+  EXPECT_EQ(numbers(curve["triangle"]), std::vector<int64_t>(nf, 0));
+  EXPECT_EQ(numbers(subdomain["line"]), std::vector<int64_t>(ne, 0));
+  EXPECT_EQ(numbers(patch["line"]), std::vector<int64_t>(ne, 0));
+  // Corners and curve vertices: point data only.
+  std::vector<int64_t> dims(mesh().vertex_dimension.begin(), mesh().vertex_dimension.end());
+  EXPECT_EQ(numbers(f["point_data"]["dimension"]), dims);
+  std::vector<int64_t> index(mesh().vertex_index.begin(), mesh().vertex_index.end());
+  EXPECT_EQ(numbers(f["point_data"]["feature_index"]), index);
+  EXPECT_FALSE(cells.has("vertex"));
+  EXPECT_TRUE(f["lines_on_triangles"].boolean);
+  EXPECT_GT(f["tetra_volume_min"].number, 0);
+  expect_sides_match(f, mesh());
+}
+
 TEST_F(WrittenMesh, MshReadsBackWithMeshio) {
   REQUIRE_READ_BACK();
   const JsonValue& f = back("msh");
@@ -342,6 +379,26 @@ TEST_F(WrittenMesh, MeshcheckAcceptsMeditAndVtu) {
     EXPECT_EQ(j["triangles_in_file"].number, 56);
     EXPECT_NEAR(j["volume_by_label"]["1"].number, 0.004, 1e-8);
     EXPECT_NEAR(j["volume_by_label"]["2"].number, 0.004, 1e-8);
+  }
+}
+
+// Edges, Corners and line cells do not disturb an independent checker.
+TEST_F(WrittenCurves, MeshcheckAcceptsMeditAndVtu) {
+  const char* env = std::getenv("TESSA_MESHCHECK");
+  const std::string meshcheck =
+      env && *env ? env : std::string(TESSA_SOURCE_DIR) + "/../shared/tools/meshcheck.py";
+  if (!std::filesystem::exists(meshcheck)) GTEST_SKIP() << meshcheck << " not found";
+  for (const char* ext : {"mesh", "vtu"}) {
+    SCOPED_TRACE(ext);
+    const ProcessResult r = run_command(shell_quote(python()) + " " + shell_quote(meshcheck) + " " +
+                                        shell_quote(path(ext)));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    JsonValue j;
+    ASSERT_NO_THROW(j = parse_json(r.output)) << r.output;
+    EXPECT_TRUE(j["valid"].boolean);
+    EXPECT_TRUE(j["boundary_closed_manifold"].boolean);
+    EXPECT_EQ(j["tetrahedra"].number, 48);
+    EXPECT_EQ(j["triangles_in_file"].number, 56);
   }
 }
 
