@@ -16,11 +16,11 @@ namespace tessa {
 // the vertices of dimension 0 listed in Corners), VTU cell data "subdomain",
 // "patch" and, with curve edges (line cells), "curve" (point data
 // "dimension", "feature_index"), Gmsh physical groups "subdomain_N" /
-// "patch_N". Numbers are written so that they
-// read back exactly. Throws InputError naming the path for an unknown
-// extension, a file that cannot be written or an inconsistent mesh (array
-// sizes, vertex indices out of range, an edge with equal ends, non-finite
-// coordinates).
+// "patch_N" / "curve_N" / "corner_N" (one point entity per corner); OFF has
+// neither curves nor corners. Numbers are written so that they read back
+// exactly. Throws InputError naming the path for an unknown extension, a file
+// that cannot be written or an inconsistent mesh (array sizes, vertex indices
+// out of range, an edge with equal ends, non-finite coordinates).
 void write_mesh(const std::string& path, const Mesh& mesh);
 void write_medit(const std::string& path, const Mesh& mesh);
 void write_vtu(const std::string& path, const Mesh& mesh);

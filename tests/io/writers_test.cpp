@@ -303,17 +303,97 @@ TEST_F(WrittenMesh, MshReadsBackWithMeshio) {
             labeled_from_mesh(mesh().tetrahedra, mesh().tetrahedron_subdomain));
   EXPECT_EQ(labeled_from_json<3>(f["cells"]["triangle"], physical["triangle"]),
             labeled_from_mesh(mesh().triangles, mesh().triangle_patch));
-  // Physical names: [tag, dimension].
+  // Physical names: [tag, dimension]; the eight box corners have indices 1
+  // to 5, so five corner groups.
   const JsonValue& names = f["field_data"];
-  EXPECT_EQ(names.size(), 2u + 7u);
+  EXPECT_EQ(names.size(), 2u + 7u + 5u);
   for (int s = 1; s <= 2; ++s) {
     EXPECT_EQ(numbers(names["subdomain_" + std::to_string(s)]), (std::vector<int64_t>{s, 3}));
   }
   for (int p = 1; p <= 7; ++p) {
     EXPECT_EQ(numbers(names["patch_" + std::to_string(p)]), (std::vector<int64_t>{p, 2}));
   }
+  for (int c = 1; c <= 5; ++c) {
+    EXPECT_EQ(numbers(names["corner_" + std::to_string(c)]), (std::vector<int64_t>{c, 0}));
+  }
   EXPECT_GT(f["tetra_volume_min"].number, 0);
   expect_sides_match(f, mesh());
+}
+
+// Corners and curves in Gmsh: line cells in the curve groups, one vertex cell
+// per corner in its corner group, on point entities of their own.
+TEST_F(WrittenCurves, MshReadsBackWithMeshio) {
+  REQUIRE_READ_BACK();
+  const JsonValue& f = back("msh");
+  expect_same_points(f["points"], mesh());
+  const JsonValue& cells = f["cells"];
+  const JsonValue& physical = f["cell_data"]["gmsh:physical"];
+  EXPECT_EQ(labeled_from_json<2>(cells["line"], physical["line"]),
+            labeled_from_mesh(mesh().edges, mesh().edge_curve));
+  EXPECT_EQ(labeled_from_json<1>(cells["vertex"], physical["vertex"]),
+            (Labeled<1>{{{0}, 3}, {{2}, 8}}));
+  EXPECT_EQ(numbers(f["cell_data"]["gmsh:geometrical"]["vertex"]), (std::vector<int64_t>{3, 8}));
+  EXPECT_EQ(labeled_from_json<4>(cells["tetra"], physical["tetra"]),
+            labeled_from_mesh(mesh().tetrahedra, mesh().tetrahedron_subdomain));
+  EXPECT_EQ(labeled_from_json<3>(cells["triangle"], physical["triangle"]),
+            labeled_from_mesh(mesh().triangles, mesh().triangle_patch));
+  const JsonValue& names = f["field_data"];
+  EXPECT_EQ(names.size(), 2u + 7u + 2u + 2u);
+  EXPECT_EQ(numbers(names["curve_2"]), (std::vector<int64_t>{2, 1}));
+  EXPECT_EQ(numbers(names["curve_5"]), (std::vector<int64_t>{5, 1}));
+  EXPECT_EQ(numbers(names["corner_3"]), (std::vector<int64_t>{3, 0}));
+  EXPECT_EQ(numbers(names["corner_8"]), (std::vector<int64_t>{8, 0}));
+  EXPECT_TRUE(f["lines_on_triangles"].boolean);
+  EXPECT_GT(f["tetra_volume_min"].number, 0);
+  expect_sides_match(f, mesh());
+}
+
+TEST_F(WrittenCurves, MshEntitiesAndElements) {
+  const std::string text = read_text(path("msh"));
+  // Points (tag x y z, one physical tag), then curves (box, one physical
+  // tag, no bounding points), surfaces, volumes.
+  EXPECT_NE(text.find("\n$Entities\n2 2 7 2\n"
+                      "3 0.3333333333333333 -0.2857142857142857 0.0003333333333333333 1 3\n"
+                      "8 0.5333333333333333 -0.2857142857142857 0.0003333333333333333 1 8\n"
+                      "2 0.3333333333333333 -0.2857142857142857 0.0003333333333333333 "
+                      "0.5333333333333333 -0.2857142857142857 0.0003333333333333333 1 2 0\n"),
+            std::string::npos)
+      << text.substr(0, 1500);
+  EXPECT_NE(text.find("\n1 2 \"curve_2\"\n1 5 \"curve_5\"\n0 3 \"corner_3\"\n0 8 "
+                      "\"corner_8\"\n$EndPhysicalNames\n"),
+            std::string::npos);
+  // 2 + 7 + 2 + 2 blocks, 48 + 56 + 4 + 2 elements; lines (type 1) and
+  // points (type 15) after the tetrahedra and triangles.
+  EXPECT_NE(text.find("\n$Elements\n13 110 1 110\n"), std::string::npos);
+  EXPECT_NE(text.find("\n1 2 1 2\n105 1 2\n106 3 2\n1 5 1 2\n107 1 4\n108 7 4\n"
+                      "0 3 15 1\n109 1\n0 8 15 1\n110 3\n$EndElements\n"),
+            std::string::npos);
+}
+
+TEST_F(WrittenCurves, GmshLoadsTheMsh) {
+  if (!have_program("gmsh")) GTEST_SKIP() << "gmsh not installed; the .msh is checked with meshio";
+  const ProcessResult check = run_command("gmsh -check " + shell_quote(path("msh")) + " 2>&1");
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_EQ(check.output.find("Error"), std::string::npos) << check.output;
+  EXPECT_EQ(check.output.find("Warning"), std::string::npos) << check.output;
+  // Saved again by Gmsh, the curve and corner groups are still there.
+  const std::string copy = dir_->file("gmsh_copy.msh");
+  const ProcessResult g = run_command("gmsh " + shell_quote(path("msh")) +
+                                      " -save -format msh41 -o " + shell_quote(copy) + " 2>&1");
+  EXPECT_EQ(g.exit_code, 0) << g.output;
+  const std::string script = (test_source_dir() / "read_back.py").string();
+  const ProcessResult r =
+      run_command(shell_quote(python()) + " " + shell_quote(script) + " " + shell_quote(copy));
+  ASSERT_EQ(r.exit_code, 0);
+  const JsonValue all = parse_json(r.output);
+  const JsonValue& f = all[copy];
+  const JsonValue& physical = f["cell_data"]["gmsh:physical"];
+  EXPECT_EQ(labeled_from_json<2>(f["cells"]["line"], physical["line"]),
+            labeled_from_mesh(mesh().edges, mesh().edge_curve));
+  EXPECT_EQ(labeled_from_json<1>(f["cells"]["vertex"], physical["vertex"]),
+            (Labeled<1>{{{0}, 3}, {{2}, 8}}));
+  EXPECT_EQ(f["cells"]["tetra"].size(), mesh().tetrahedra.size());
+  EXPECT_EQ(f["cells"]["triangle"].size(), mesh().triangles.size());
 }
 
 TEST_F(WrittenMesh, OffIsTheOutwardBoundary) {
@@ -453,6 +533,25 @@ TEST(WriteMesh, MshTagsStayPositiveForPatchZero) {
   EXPECT_NE(text.find("\n3 1 \"subdomain_1\"\n3 2 \"subdomain_2\"\n"), std::string::npos);
   EXPECT_NE(text.find("\n2 1 2 8\n"), std::string::npos);   // patch 0: 8 interface triangles
   EXPECT_NE(text.find("\n2 2 2 48\n"), std::string::npos);  // patch 5: the boundary
+}
+
+TEST(WriteMesh, MshTagsStayPositiveForCurveAndCornerZero) {
+  // Curves and corners follow the rule of the other labels; two corners
+  // with one index make one group over two point entities, numbered 1, 2.
+  ScratchDir dir("io_msh_curve_tags");
+  Mesh m = cube_block_curves_mesh();
+  m.edge_curve = {0, 5, 0, 5};
+  m.vertex_index[0] = m.vertex_index[2] = 0;
+  write_msh(dir.file("tags.msh"), m);
+  const std::string text = read_text(dir.file("tags.msh"));
+  EXPECT_NE(text.find("\n1 1 \"curve_0\"\n1 2 \"curve_5\"\n0 1 \"corner_0\"\n$EndPhysicalNames\n"),
+            std::string::npos)
+      << text.substr(0, 1500);
+  EXPECT_NE(text.find("\n$Entities\n2 2 7 2\n1 0.3333333333333333 "), std::string::npos);
+  EXPECT_NE(text.find("\n2 0.5333333333333333 -0.2857142857142857 0.0003333333333333333 1 1\n"),
+            std::string::npos);
+  EXPECT_NE(text.find("\n1 1 1 2\n105 1 2\n106 3 2\n1 2 1 2\n"), std::string::npos);
+  EXPECT_NE(text.find("\n0 1 15 1\n109 1\n0 2 15 1\n110 3\n"), std::string::npos);
 }
 
 TEST(WriteMesh, ExtensionIsCaseInsensitive) {
