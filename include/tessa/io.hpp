@@ -65,12 +65,13 @@ QualityReport quality(const Mesh& mesh);
 // and interface_triangles split it), dihedral_min, dihedral_max,
 // radius_edge_max, radius_edge_mean, share_dihedral_below_10,
 // dihedral_histogram, inverted_tetrahedra, flat_tetrahedra, volume,
-// stop_reason, protect_seconds, initialize_seconds, refine_seconds,
-// optimize_seconds, total_seconds, optimizers (one object per entry of
-// mesh.optimization, in order: name, stop, seconds, iterations, moves,
-// min_dihedral_before, min_dihedral_after), subdomains {"label":
-// tetrahedra}, patches {"label": triangles}. Non-finite numbers are written
-// as null. No trailing newline.
+// curve_edges, corners (vertices of dimension 0), stop_reason,
+// initialize_seconds, protect_seconds, refine_seconds, optimize_seconds,
+// extract_seconds, total_seconds, refinement (the RefinementStats counts by
+// name), optimizers (one object per entry of mesh.optimization, in order:
+// name, stop, seconds, iterations, moves, min_dihedral_before,
+// min_dihedral_after), subdomains {"label": tetrahedra}, patches {"label":
+// triangles}. Non-finite numbers are written as null. No trailing newline.
 std::string stats_json(const Mesh& mesh);
 
 }  // namespace tessa

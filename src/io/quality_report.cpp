@@ -253,6 +253,7 @@ std::string stats_json(const Mesh& mesh) {
       .count("flat_tetrahedra", q.flat_tetrahedra)
       .number("volume", volume)
       .count("curve_edges", mesh.edges.size())
+      .count("corners", io::corners(mesh).size())
       .string("stop_reason", to_string(mesh.stop_reason))
       .number("initialize_seconds", mesh.times.initialize)
       .number("protect_seconds", mesh.times.protect)

@@ -130,6 +130,19 @@ TEST(StatsJson, FieldsOfAKnownMesh) {
   EXPECT_EQ(j["optimizers"].size(), 0u);
 }
 
+TEST(StatsJson, CurveEdgesAndCorners) {
+  const JsonValue curves = parse_json(stats_json(cube_block_curves_mesh()));
+  EXPECT_EQ(curves["curve_edges"].number, 4);
+  EXPECT_EQ(curves["corners"].number, 2);
+  // The cube block's box corners have dimension 0; it has no curve edges.
+  const JsonValue block = parse_json(stats_json(cube_block_mesh()));
+  EXPECT_EQ(block["curve_edges"].number, 0);
+  EXPECT_EQ(block["corners"].number, 8);
+  Mesh m = cube_block_mesh();
+  m.vertex_dimension.clear();  // no dimensions, no corners
+  EXPECT_EQ(parse_json(stats_json(m))["corners"].number, 0);
+}
+
 TEST(StatsJson, OptimizerReports) {
   Mesh m = cube_block_mesh();
   OptimizerReport odt;
