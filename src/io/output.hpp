@@ -64,8 +64,8 @@ class OutputFile {
 // "cannot write 'PATH'"), unless the mesh is consistent: its per-element
 // arrays match the elements, every index names a vertex, every edge joins two
 // different vertices and (when `require_finite`) every coordinate is finite.
-// vertex_dimension and vertex_index may be empty (then read as 0, see
-// vertex_dimension below, though no vertex is then a corner).
+// vertex_dimension and vertex_index may be empty: vertex_dimension() and
+// vertex_index() below then read 0, but corners() finds none.
 void check_mesh(const Mesh& mesh, const std::string& context, bool require_finite = true);
 
 // The corners, the vertices of dimension 0, in increasing order; none when
