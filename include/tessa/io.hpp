@@ -12,12 +12,15 @@ namespace tessa {
 // Writes the mesh in the format its extension names (case-insensitive):
 // .mesh (medit ASCII, version 2), .vtu (VTK XML, inline base64 binary), .msh
 // (Gmsh 4.1 ASCII), .off (the boundary surface only, oriented outward).
-// Labels travel with the elements: medit references, VTU cell data
-// "subdomain" and "patch" (point data "dimension", "feature_index"), Gmsh
-// physical groups "subdomain_N" / "patch_N". Numbers are written so that they
-// read back exactly. Throws InputError naming the path for an unknown
-// extension, a file that cannot be written or an inconsistent mesh (array
-// sizes, vertex indices out of range, non-finite coordinates).
+// Labels travel with the elements: medit references (curve edges in Edges,
+// the vertices of dimension 0 listed in Corners), VTU cell data "subdomain",
+// "patch" and, with curve edges (line cells), "curve" (point data
+// "dimension", "feature_index"), Gmsh physical groups "subdomain_N" /
+// "patch_N" / "curve_N" / "corner_N" (one point entity per corner); OFF has
+// neither curves nor corners. Numbers are written so that they read back
+// exactly. Throws InputError naming the path for an unknown extension, a file
+// that cannot be written or an inconsistent mesh (array sizes, vertex indices
+// out of range, an edge with equal ends, non-finite coordinates).
 void write_mesh(const std::string& path, const Mesh& mesh);
 void write_medit(const std::string& path, const Mesh& mesh);
 void write_vtu(const std::string& path, const Mesh& mesh);
@@ -25,18 +28,22 @@ void write_msh(const std::string& path, const Mesh& mesh);
 void write_off(const std::string& path, const Mesh& mesh);
 
 // Reads a medit .mesh file (ASCII; as write_medit writes it, and the common
-// subset other tools write: Vertices, Triangles, Tetrahedra with references;
-// the other well-known sections (Edges, Corners, Normals, ...) are skipped,
-// an unknown keyword is an error; docs/formats.md has the list). Tetrahedra
-// keep their reference as subdomain (a reference <= 0 becomes 1), triangles
-// theirs as patch, and the triangle sides are recovered from the tetrahedra
-// on each side. A vertex of a triangle gets dimension 2 and its reference as
-// index, any other vertex dimension 3 (and when its reference is 0, the
-// subdomain of a tetrahedron around it); weights are 0 (medit has no place
-// for them). Tetrahedra are reoriented positively. Throws InputError naming
-// the path and the line for an unreadable file, a malformed or truncated
-// section, an index out of range, a non-finite coordinate or a tetrahedron
-// with a repeated vertex.
+// subset other tools write: Vertices, Edges, Triangles, Tetrahedra with
+// references, and Corners; the other well-known sections (Normals, Ridges,
+// ...) are skipped, an unknown keyword is an error; docs/formats.md has the
+// list). Tetrahedra keep their reference as subdomain (a reference <= 0
+// becomes 1), triangles theirs as patch, edges theirs as curve, and the
+// triangle sides are recovered from the tetrahedra on each side. A vertex
+// gets its dimension from the first of these that lists it: Corners (0, its
+// reference as index), an edge (1, the edge's curve as index; the smallest
+// curve when its edges have several), a triangle (2, its reference), none (3,
+// its reference, or when that is 0 the subdomain of a tetrahedron around it).
+// So in a file with Edges but no Corners, as other tools write them, the edge
+// vertices are curve vertices. Weights are 0 (medit has no place for them).
+// Tetrahedra are reoriented positively. Throws InputError naming the path and
+// the line for an unreadable file, a malformed or truncated section, an index
+// out of range, a non-finite coordinate or an edge or tetrahedron with a
+// repeated vertex.
 Mesh read_medit(const std::string& path);
 
 // Shape quality of the tetrahedra. Angle and ratio figures are NaN when the
@@ -58,12 +65,13 @@ QualityReport quality(const Mesh& mesh);
 // and interface_triangles split it), dihedral_min, dihedral_max,
 // radius_edge_max, radius_edge_mean, share_dihedral_below_10,
 // dihedral_histogram, inverted_tetrahedra, flat_tetrahedra, volume,
-// stop_reason, protect_seconds, initialize_seconds, refine_seconds,
-// optimize_seconds, total_seconds, optimizers (one object per entry of
-// mesh.optimization, in order: name, stop, seconds, iterations, moves,
-// min_dihedral_before, min_dihedral_after), subdomains {"label":
-// tetrahedra}, patches {"label": triangles}. Non-finite numbers are written
-// as null. No trailing newline.
+// curve_edges, corners (vertices of dimension 0), stop_reason,
+// initialize_seconds, protect_seconds, refine_seconds, optimize_seconds,
+// extract_seconds, total_seconds, refinement (the RefinementStats counts by
+// name), optimizers (one object per entry of mesh.optimization, in order:
+// name, stop, seconds, iterations, moves, min_dihedral_before,
+// min_dihedral_after), subdomains {"label": tetrahedra}, patches {"label":
+// triangles}. Non-finite numbers are written as null. No trailing newline.
 std::string stats_json(const Mesh& mesh);
 
 }  // namespace tessa

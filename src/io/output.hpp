@@ -62,10 +62,15 @@ class OutputFile {
 
 // Throws InputError, its message starting with `context` (for a writer
 // "cannot write 'PATH'"), unless the mesh is consistent: its per-element
-// arrays match the elements, every index names a vertex and (when
-// `require_finite`) every coordinate is finite. vertex_dimension and
-// vertex_index may be empty (then read as 0).
+// arrays match the elements, every index names a vertex, every edge joins two
+// different vertices and (when `require_finite`) every coordinate is finite.
+// vertex_dimension and vertex_index may be empty: vertex_dimension() and
+// vertex_index() below then read 0, but corners() finds none.
 void check_mesh(const Mesh& mesh, const std::string& context, bool require_finite = true);
+
+// The corners, the vertices of dimension 0, in increasing order; none when
+// vertex_dimension is empty (a mesh without dimensions has no features).
+std::vector<uint32_t> corners(const Mesh& mesh);
 
 // The context of a writer's errors: "cannot write 'PATH'".
 inline std::string write_context(const std::string& path) {

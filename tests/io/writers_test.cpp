@@ -97,14 +97,27 @@ void expect_sides_match(const JsonValue& file, const Mesh& mesh) {
   EXPECT_EQ(got, expected);
 }
 
+// The test meshes: how to make one and the name of its files.
+struct CubeBlock {
+  static Mesh make() { return cube_block_mesh(); }
+  static constexpr const char* kName = "cube_block";
+  static constexpr const char* kDir = "io_writers";
+};
+struct CubeBlockCurves {
+  static Mesh make() { return cube_block_curves_mesh(); }
+  static constexpr const char* kName = "cube_curves";
+  static constexpr const char* kDir = "io_writers_curves";
+};
+
 // The mesh is written once per test suite, in every format; the read-back
 // script runs once, when a test first needs it (ctest runs each test in its
 // own process, so tests that only read the files do not pay for Python).
-class WrittenMesh : public ::testing::Test {
+template <class Made>
+class Written : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = std::make_unique<ScratchDir>("io_writers");
-    mesh_ = std::make_unique<Mesh>(cube_block_mesh());
+    dir_ = std::make_unique<ScratchDir>(Made::kDir);
+    mesh_ = std::make_unique<Mesh>(Made::make());
     for (const char* ext : kFormats) write_mesh(path(ext), *mesh_);
   }
   static void TearDownTestSuite() {
@@ -112,7 +125,9 @@ class WrittenMesh : public ::testing::Test {
     mesh_.reset();
     dir_.reset();
   }
-  static std::string path(const std::string& ext) { return dir_->file("cube_block." + ext); }
+  static std::string path(const std::string& ext) {
+    return dir_->file(std::string(Made::kName) + "." + ext);
+  }
   const Mesh& mesh() const { return *mesh_; }
 
   // Empty when the read-back is available, else why not.
@@ -142,6 +157,8 @@ class WrittenMesh : public ::testing::Test {
   static inline std::unique_ptr<JsonValue> back_;
   static inline std::string problem_;
 };
+using WrittenMesh = Written<CubeBlock>;
+using WrittenCurves = Written<CubeBlockCurves>;
 
 #define REQUIRE_READ_BACK() \
   if (!read_back_problem().empty()) FAIL() << read_back_problem()
@@ -167,6 +184,49 @@ TEST_F(WrittenMesh, MeditTextIsExactAndPlain) {
   EXPECT_NE(text.find("\nTetrahedra\n48\n"), std::string::npos);
   EXPECT_NE(text.find("0.3333333333333333 "), std::string::npos);  // 1/3, all digits
   EXPECT_EQ(text.substr(text.size() - 5), "\nEnd\n");
+}
+
+// The cube block's eight box corners have dimension 0: a Corners section,
+// and no Edges (the mesh has no curve edges).
+TEST_F(WrittenMesh, MeditListsTheCorners) {
+  const std::string text = read_text(path("mesh"));
+  EXPECT_EQ(text.find("Edges"), std::string::npos);
+  const std::string corners = "\nCorners\n8\n1\n3\n7\n9\n19\n21\n25\n27\nEnd\n";
+  ASSERT_GT(text.size(), corners.size());
+  EXPECT_EQ(text.substr(text.size() - corners.size()), corners);
+}
+
+TEST_F(WrittenCurves, MeditHasEdgesAndCorners) {
+  const std::string text = read_text(path("mesh"));
+  // libMeshb's keyword order: Vertices, Edges, Triangles, Tetrahedra, Corners.
+  EXPECT_EQ(text.rfind("MeshVersionFormatted 2\nDimension 3\nVertices\n27\n", 0), 0u);
+  const size_t edges = text.find("\nEdges\n4\n1 2 2\n1 4 5\n3 2 2\n7 4 5\nTriangles\n56\n");
+  EXPECT_NE(edges, std::string::npos) << text.substr(0, 2000);
+  const size_t tetrahedra = text.find("\nTetrahedra\n48\n");
+  EXPECT_LT(edges, tetrahedra);
+  const std::string corners = "\nCorners\n2\n1\n3\nEnd\n";
+  EXPECT_EQ(text.find(corners), text.size() - corners.size());
+  EXPECT_LT(tetrahedra, text.size() - corners.size());
+  // The corners' references are their indices.
+  EXPECT_NE(text.find("\n0.3333333333333333 -0.2857142857142857 0.0003333333333333333 3\n"),
+            std::string::npos);
+}
+
+TEST_F(WrittenCurves, MeditReadsBackWithMeshio) {
+  REQUIRE_READ_BACK();
+  const JsonValue& f = back("mesh");
+  expect_same_points(f["points"], mesh());
+  const JsonValue& ref = f["cell_data"]["medit:ref"];
+  EXPECT_EQ(labeled_from_json<2>(f["cells"]["line"], ref["line"]),
+            labeled_from_mesh(mesh().edges, mesh().edge_curve));
+  EXPECT_EQ(labeled_from_json<4>(f["cells"]["tetra"], ref["tetra"]),
+            labeled_from_mesh(mesh().tetrahedra, mesh().tetrahedron_subdomain));
+  EXPECT_EQ(labeled_from_json<3>(f["cells"]["triangle"], ref["triangle"]),
+            labeled_from_mesh(mesh().triangles, mesh().triangle_patch));
+  std::vector<int64_t> refs(mesh().vertex_index.begin(), mesh().vertex_index.end());
+  EXPECT_EQ(numbers(f["point_data"]["medit:ref"]), refs);
+  EXPECT_TRUE(f["lines_on_triangles"].boolean);
+  expect_sides_match(f, mesh());
 }
 
 TEST_F(WrittenMesh, VtuReadsBackWithMeshio) {
@@ -197,6 +257,43 @@ TEST_F(WrittenMesh, VtuIsBase64Binary) {
   EXPECT_NE(text.find("format=\"binary\""), std::string::npos);
 }
 
+TEST_F(WrittenMesh, VtuHasNoLinesWithoutEdges) {
+  const std::string text = read_text(path("vtu"));
+  EXPECT_NE(text.find("NumberOfCells=\"104\""), std::string::npos);
+  EXPECT_EQ(text.find("Name=\"curve\""), std::string::npos);
+}
+
+TEST_F(WrittenCurves, VtuReadsBackWithMeshio) {
+  REQUIRE_READ_BACK();
+  const JsonValue& f = back("vtu");
+  expect_same_points(f["points"], mesh());
+  const JsonValue& cells = f["cells"];
+  const JsonValue& subdomain = f["cell_data"]["subdomain"];
+  const JsonValue& patch = f["cell_data"]["patch"];
+  const JsonValue& curve = f["cell_data"]["curve"];
+  EXPECT_EQ(labeled_from_json<2>(cells["line"], curve["line"]),
+            labeled_from_mesh(mesh().edges, mesh().edge_curve));
+  EXPECT_EQ(labeled_from_json<4>(cells["tetra"], subdomain["tetra"]),
+            labeled_from_mesh(mesh().tetrahedra, mesh().tetrahedron_subdomain));
+  EXPECT_EQ(labeled_from_json<3>(cells["triangle"], patch["triangle"]),
+            labeled_from_mesh(mesh().triangles, mesh().triangle_patch));
+  const size_t nt = mesh().tetrahedra.size(), nf = mesh().triangles.size(),
+               ne = mesh().edges.size();
+  EXPECT_EQ(numbers(curve["tetra"]), std::vector<int64_t>(nt, 0));
+  EXPECT_EQ(numbers(curve["triangle"]), std::vector<int64_t>(nf, 0));
+  EXPECT_EQ(numbers(subdomain["line"]), std::vector<int64_t>(ne, 0));
+  EXPECT_EQ(numbers(patch["line"]), std::vector<int64_t>(ne, 0));
+  // Corners and curve vertices: point data only.
+  std::vector<int64_t> dims(mesh().vertex_dimension.begin(), mesh().vertex_dimension.end());
+  EXPECT_EQ(numbers(f["point_data"]["dimension"]), dims);
+  std::vector<int64_t> index(mesh().vertex_index.begin(), mesh().vertex_index.end());
+  EXPECT_EQ(numbers(f["point_data"]["feature_index"]), index);
+  EXPECT_FALSE(cells.has("vertex"));
+  EXPECT_TRUE(f["lines_on_triangles"].boolean);
+  EXPECT_GT(f["tetra_volume_min"].number, 0);
+  expect_sides_match(f, mesh());
+}
+
 TEST_F(WrittenMesh, MshReadsBackWithMeshio) {
   REQUIRE_READ_BACK();
   const JsonValue& f = back("msh");
@@ -206,17 +303,97 @@ TEST_F(WrittenMesh, MshReadsBackWithMeshio) {
             labeled_from_mesh(mesh().tetrahedra, mesh().tetrahedron_subdomain));
   EXPECT_EQ(labeled_from_json<3>(f["cells"]["triangle"], physical["triangle"]),
             labeled_from_mesh(mesh().triangles, mesh().triangle_patch));
-  // Physical names: [tag, dimension].
+  // Physical names: [tag, dimension]; the eight box corners have indices 1
+  // to 5, so five corner groups.
   const JsonValue& names = f["field_data"];
-  EXPECT_EQ(names.size(), 2u + 7u);
+  EXPECT_EQ(names.size(), 2u + 7u + 5u);
   for (int s = 1; s <= 2; ++s) {
     EXPECT_EQ(numbers(names["subdomain_" + std::to_string(s)]), (std::vector<int64_t>{s, 3}));
   }
   for (int p = 1; p <= 7; ++p) {
     EXPECT_EQ(numbers(names["patch_" + std::to_string(p)]), (std::vector<int64_t>{p, 2}));
   }
+  for (int c = 1; c <= 5; ++c) {
+    EXPECT_EQ(numbers(names["corner_" + std::to_string(c)]), (std::vector<int64_t>{c, 0}));
+  }
   EXPECT_GT(f["tetra_volume_min"].number, 0);
   expect_sides_match(f, mesh());
+}
+
+// Corners and curves in Gmsh: line cells in the curve groups, one vertex cell
+// per corner in its corner group, on point entities of their own.
+TEST_F(WrittenCurves, MshReadsBackWithMeshio) {
+  REQUIRE_READ_BACK();
+  const JsonValue& f = back("msh");
+  expect_same_points(f["points"], mesh());
+  const JsonValue& cells = f["cells"];
+  const JsonValue& physical = f["cell_data"]["gmsh:physical"];
+  EXPECT_EQ(labeled_from_json<2>(cells["line"], physical["line"]),
+            labeled_from_mesh(mesh().edges, mesh().edge_curve));
+  EXPECT_EQ(labeled_from_json<1>(cells["vertex"], physical["vertex"]),
+            (Labeled<1>{{{0}, 3}, {{2}, 8}}));
+  EXPECT_EQ(numbers(f["cell_data"]["gmsh:geometrical"]["vertex"]), (std::vector<int64_t>{3, 8}));
+  EXPECT_EQ(labeled_from_json<4>(cells["tetra"], physical["tetra"]),
+            labeled_from_mesh(mesh().tetrahedra, mesh().tetrahedron_subdomain));
+  EXPECT_EQ(labeled_from_json<3>(cells["triangle"], physical["triangle"]),
+            labeled_from_mesh(mesh().triangles, mesh().triangle_patch));
+  const JsonValue& names = f["field_data"];
+  EXPECT_EQ(names.size(), 2u + 7u + 2u + 2u);
+  EXPECT_EQ(numbers(names["curve_2"]), (std::vector<int64_t>{2, 1}));
+  EXPECT_EQ(numbers(names["curve_5"]), (std::vector<int64_t>{5, 1}));
+  EXPECT_EQ(numbers(names["corner_3"]), (std::vector<int64_t>{3, 0}));
+  EXPECT_EQ(numbers(names["corner_8"]), (std::vector<int64_t>{8, 0}));
+  EXPECT_TRUE(f["lines_on_triangles"].boolean);
+  EXPECT_GT(f["tetra_volume_min"].number, 0);
+  expect_sides_match(f, mesh());
+}
+
+TEST_F(WrittenCurves, MshEntitiesAndElements) {
+  const std::string text = read_text(path("msh"));
+  // Points (tag x y z, one physical tag), then curves (box, one physical
+  // tag, no bounding points), surfaces, volumes.
+  EXPECT_NE(text.find("\n$Entities\n2 2 7 2\n"
+                      "3 0.3333333333333333 -0.2857142857142857 0.0003333333333333333 1 3\n"
+                      "8 0.5333333333333333 -0.2857142857142857 0.0003333333333333333 1 8\n"
+                      "2 0.3333333333333333 -0.2857142857142857 0.0003333333333333333 "
+                      "0.5333333333333333 -0.2857142857142857 0.0003333333333333333 1 2 0\n"),
+            std::string::npos)
+      << text.substr(0, 1500);
+  EXPECT_NE(text.find("\n1 2 \"curve_2\"\n1 5 \"curve_5\"\n0 3 \"corner_3\"\n0 8 "
+                      "\"corner_8\"\n$EndPhysicalNames\n"),
+            std::string::npos);
+  // 2 + 7 + 2 + 2 blocks, 48 + 56 + 4 + 2 elements; lines (type 1) and
+  // points (type 15) after the tetrahedra and triangles.
+  EXPECT_NE(text.find("\n$Elements\n13 110 1 110\n"), std::string::npos);
+  EXPECT_NE(text.find("\n1 2 1 2\n105 1 2\n106 3 2\n1 5 1 2\n107 1 4\n108 7 4\n"
+                      "0 3 15 1\n109 1\n0 8 15 1\n110 3\n$EndElements\n"),
+            std::string::npos);
+}
+
+TEST_F(WrittenCurves, GmshLoadsTheMsh) {
+  if (!have_program("gmsh")) GTEST_SKIP() << "gmsh not installed; the .msh is checked with meshio";
+  const ProcessResult check = run_command("gmsh -check " + shell_quote(path("msh")) + " 2>&1");
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_EQ(check.output.find("Error"), std::string::npos) << check.output;
+  EXPECT_EQ(check.output.find("Warning"), std::string::npos) << check.output;
+  // Saved again by Gmsh, the curve and corner groups are still there.
+  const std::string copy = dir_->file("gmsh_copy.msh");
+  const ProcessResult g = run_command("gmsh " + shell_quote(path("msh")) +
+                                      " -save -format msh41 -o " + shell_quote(copy) + " 2>&1");
+  EXPECT_EQ(g.exit_code, 0) << g.output;
+  const std::string script = (test_source_dir() / "read_back.py").string();
+  const ProcessResult r =
+      run_command(shell_quote(python()) + " " + shell_quote(script) + " " + shell_quote(copy));
+  ASSERT_EQ(r.exit_code, 0);
+  const JsonValue all = parse_json(r.output);
+  const JsonValue& f = all[copy];
+  const JsonValue& physical = f["cell_data"]["gmsh:physical"];
+  EXPECT_EQ(labeled_from_json<2>(f["cells"]["line"], physical["line"]),
+            labeled_from_mesh(mesh().edges, mesh().edge_curve));
+  EXPECT_EQ(labeled_from_json<1>(f["cells"]["vertex"], physical["vertex"]),
+            (Labeled<1>{{{0}, 3}, {{2}, 8}}));
+  EXPECT_EQ(f["cells"]["tetra"].size(), mesh().tetrahedra.size());
+  EXPECT_EQ(f["cells"]["triangle"].size(), mesh().triangles.size());
 }
 
 TEST_F(WrittenMesh, OffIsTheOutwardBoundary) {
@@ -285,6 +462,26 @@ TEST_F(WrittenMesh, MeshcheckAcceptsMeditAndVtu) {
   }
 }
 
+// Edges, Corners and line cells do not disturb an independent checker.
+TEST_F(WrittenCurves, MeshcheckAcceptsMeditAndVtu) {
+  const char* env = std::getenv("TESSA_MESHCHECK");
+  const std::string meshcheck =
+      env && *env ? env : std::string(TESSA_SOURCE_DIR) + "/../shared/tools/meshcheck.py";
+  if (!std::filesystem::exists(meshcheck)) GTEST_SKIP() << meshcheck << " not found";
+  for (const char* ext : {"mesh", "vtu"}) {
+    SCOPED_TRACE(ext);
+    const ProcessResult r = run_command(shell_quote(python()) + " " + shell_quote(meshcheck) + " " +
+                                        shell_quote(path(ext)));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    JsonValue j;
+    ASSERT_NO_THROW(j = parse_json(r.output)) << r.output;
+    EXPECT_TRUE(j["valid"].boolean);
+    EXPECT_TRUE(j["boundary_closed_manifold"].boolean);
+    EXPECT_EQ(j["tetrahedra"].number, 48);
+    EXPECT_EQ(j["triangles_in_file"].number, 56);
+  }
+}
+
 TEST_F(WrittenMesh, GmshLoadsTheMsh) {
   if (!have_program("gmsh")) GTEST_SKIP() << "gmsh not installed; the .msh is checked with meshio";
   // Gmsh's coherence check (duplicate nodes and elements, isolated nodes)
@@ -336,6 +533,25 @@ TEST(WriteMesh, MshTagsStayPositiveForPatchZero) {
   EXPECT_NE(text.find("\n3 1 \"subdomain_1\"\n3 2 \"subdomain_2\"\n"), std::string::npos);
   EXPECT_NE(text.find("\n2 1 2 8\n"), std::string::npos);   // patch 0: 8 interface triangles
   EXPECT_NE(text.find("\n2 2 2 48\n"), std::string::npos);  // patch 5: the boundary
+}
+
+TEST(WriteMesh, MshTagsStayPositiveForCurveAndCornerZero) {
+  // Curves and corners follow the rule of the other labels; two corners
+  // with one index make one group over two point entities, numbered 1, 2.
+  ScratchDir dir("io_msh_curve_tags");
+  Mesh m = cube_block_curves_mesh();
+  m.edge_curve = {0, 5, 0, 5};
+  m.vertex_index[0] = m.vertex_index[2] = 0;
+  write_msh(dir.file("tags.msh"), m);
+  const std::string text = read_text(dir.file("tags.msh"));
+  EXPECT_NE(text.find("\n1 1 \"curve_0\"\n1 2 \"curve_5\"\n0 1 \"corner_0\"\n$EndPhysicalNames\n"),
+            std::string::npos)
+      << text.substr(0, 1500);
+  EXPECT_NE(text.find("\n$Entities\n2 2 7 2\n1 0.3333333333333333 "), std::string::npos);
+  EXPECT_NE(text.find("\n2 0.5333333333333333 -0.2857142857142857 0.0003333333333333333 1 1\n"),
+            std::string::npos);
+  EXPECT_NE(text.find("\n1 1 1 2\n105 1 2\n106 3 2\n1 2 1 2\n"), std::string::npos);
+  EXPECT_NE(text.find("\n0 1 15 1\n109 1\n0 2 15 1\n110 3\n"), std::string::npos);
 }
 
 TEST(WriteMesh, ExtensionIsCaseInsensitive) {
@@ -402,6 +618,49 @@ TEST(WriteMesh, InconsistentMeshIsRejected) {
     m.vertices[4].y = std::nan("");
     expect_input_error([&] { write_mesh(dir.file("bad.vtu"), m); }, "vertex 4");
   }
+}
+
+TEST(WriteMesh, InconsistentEdgesAreRejected) {
+  ScratchDir dir("io_bad_edges");
+  {
+    Mesh m = cube_block_curves_mesh();
+    m.edge_curve.pop_back();
+    expect_input_error([&] { write_mesh(dir.file("bad.mesh"), m); },
+                       "edge_curve has 3 entries for 4 edges");
+  }
+  {
+    Mesh m = cube_block_curves_mesh();
+    m.edges[2][1] = 27;
+    expect_input_error([&] { write_mesh(dir.file("bad.vtu"), m); },
+                       "edge 2 has vertex 27 but the mesh has 27 vertices");
+  }
+  {
+    Mesh m = cube_block_curves_mesh();
+    m.edges[1] = {4, 4};
+    expect_input_error([&] { write_mesh(dir.file("bad.msh"), m); },
+                       "edge 1 joins vertex 4 to itself");
+    EXPECT_THROW(quality(m), InputError);
+  }
+  {
+    Mesh m = cube_block_curves_mesh();
+    m.edges.push_back({5, 6});  // no curve for it
+    expect_input_error([&] { write_mesh(dir.file("bad.off"), m); }, "edge_curve");
+  }
+}
+
+// Without curve edges and vertices of dimension 0 the files are what they
+// were before Tessa wrote features: no section, cell or entity for them.
+TEST(WriteMesh, NoFeaturesNoFeatureSections) {
+  ScratchDir dir("io_no_features");
+  Mesh m = cube_block_mesh();
+  std::replace(m.vertex_dimension.begin(), m.vertex_dimension.end(), int8_t(0), int8_t(1));
+  write_medit(dir.file("a.mesh"), m);
+  const std::string text = read_text(dir.file("a.mesh"));
+  EXPECT_EQ(text.find("Edges"), std::string::npos);
+  EXPECT_EQ(text.find("Corners"), std::string::npos);
+  m.vertex_dimension.clear();  // no dimensions: no corners either
+  write_medit(dir.file("b.mesh"), m);
+  EXPECT_EQ(read_text(dir.file("b.mesh")), text);
 }
 
 TEST(WriteMesh, OptionalVertexArraysAndEmptyMeshes) {
