@@ -29,7 +29,8 @@ void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats
   xyz.reserve(pts.size());
   for (const auto& s : pts) xyz.push_back(s.point);
   Triangulation& tri = complex.mutable_triangulation();
-  const auto ids = tri.insert_bulk(xyz, {}, seed);
+  triangulation::Context ctx;
+  const auto ids = tri.insert_bulk(ctx, xyz, {}, seed);
   if (tri.dimension() < 3)
     throw DomainError("the domain's boundary points are all coplanar: cannot start meshing");
   stats.initial_points += pts.size();
@@ -59,7 +60,8 @@ void initialize_from_mesh(MeshComplex& complex, const Mesh& mesh, uint64_t seed,
         mesh.vertex_weight.begin(), mesh.vertex_weight.end(), [](double x) { return x != 0; }));
   }
   Triangulation& tri = complex.mutable_triangulation();
-  const auto ids = tri.insert_bulk(mesh.vertices, w, seed);
+  triangulation::Context ctx;
+  const auto ids = tri.insert_bulk(ctx, mesh.vertices, w, seed);
   if (tri.dimension() < 3) throw InputError(caller + ": the mesh's vertices are coplanar");
   stats.initial_points += n;
   for (size_t i = 0; i < ids.size(); ++i) {

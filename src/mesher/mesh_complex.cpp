@@ -263,13 +263,14 @@ void MeshComplex::update(std::span<const TetId> removed, std::span<const TetId> 
     }
 }
 
-triangulation::InsertResult MeshComplex::insert(const Vec3& p, double w, int dimension, int index,
-                                                TetId hint, ComplexDelta* delta,
+triangulation::InsertResult MeshComplex::insert(triangulation::Context& ctx, const Vec3& p,
+                                                double w, int dimension, int index, TetId hint,
+                                                ComplexDelta* delta,
                                                 const Triangulation::CavityFilter* accept) {
-  const auto r = accept ? tri_.insert(p, w, hint, *accept) : tri_.insert(p, w, hint);
+  const auto r = accept ? tri_.insert(ctx, p, w, hint, *accept) : tri_.insert(ctx, p, w, hint);
   if (r.status != triangulation::InsertStatus::inserted) return r;
   set_vertex(r.vertex, dimension, index);
-  update(tri_.last_removed_tets(), tri_.last_created_tets(), delta);
+  update(ctx.removed(), ctx.created(), delta);
   return r;
 }
 

@@ -183,12 +183,12 @@ class MeshComplex {
 
   // --- building and updating ------------------------------------------------
   // Inserts (p, w) as a vertex on the feature of dimension `dimension` and
-  // index `index`, the search starting at `hint` (Triangulation::insert, with
-  // its cavity filter when given), then updates the complex; `delta` gets
-  // what came in. Returns what the triangulation did (a point that is not
-  // inserted changes nothing).
-  triangulation::InsertResult insert(const Vec3& p, double w, int dimension, int index, TetId hint,
-                                     ComplexDelta* delta,
+  // index `index`, the search starting at `hint` (Triangulation::insert
+  // through `ctx`, with its cavity filter when given), then updates the
+  // complex from ctx's lists; `delta` gets what came in. Returns what the
+  // triangulation did (a point that is not inserted changes nothing).
+  triangulation::InsertResult insert(triangulation::Context& ctx, const Vec3& p, double w,
+                                     int dimension, int index, TetId hint, ComplexDelta* delta,
                                      const Triangulation::CavityFilter* accept = nullptr);
   // Recomputes every label and every facet. With `delta`, every cell and
   // every facet of the complex is listed in it.
@@ -204,7 +204,7 @@ class MeshComplex {
   // keeping what it replaced in `record`; refacet then computes the facets of
   // the created cells. A move refused between the two is undone by the
   // triangulation, then by restore(), fed the undo's lists and the slots the
-  // restored cells had before (Triangulation::last_undo_origins), which gives
+  // restored cells had before (Context::undo_origins), which gives
   // them back their labels and facets without the oracle. After refacet an
   // undo is an ordinary update().
   void relabel(std::span<const TetId> removed, std::span<const TetId> created, MoveRecord& record);

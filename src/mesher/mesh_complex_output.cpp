@@ -158,11 +158,12 @@ triangulation::ValidityReport MeshComplex::validate() const {
   });
   if (!problem.empty()) return fail(problem);
   if (stored != facets_.size()) return fail("the facet table holds facets of dead tetrahedra");
+  triangulation::Context ctx;
   for (const auto& [key, curve] : edges_) {
     const VertexId a = VertexId(key >> 32), b = VertexId(key);
     TetId t;
     int i, j;
-    if (!tri_.find_edge(a, b, t, i, j))
+    if (!tri_.find_edge(ctx, a, b, t, i, j))
       return fail("curve " + std::to_string(curve) + " edge " + std::to_string(a) + "-" +
                   std::to_string(b) + " is not an edge of the triangulation");
   }

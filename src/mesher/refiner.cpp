@@ -100,7 +100,7 @@ void Refiner::queue(const ComplexDelta& delta) {
 
 void Refiner::refine_facet(TetId t, const FacetInfo& info, RefinementStats& stats) {
   delta_.clear();
-  const auto r = c_.insert(info.center, 0.0, 2, info.patch, t, &delta_);
+  const auto r = c_.insert(ctx_, info.center, 0.0, 2, info.patch, t, &delta_);
   switch (r.status) {
     case InsertStatus::inserted:
       ++insertions_;
@@ -148,7 +148,7 @@ void Refiner::refine_cell(TetId t, RefinementStats& stats) {
   if (refusals.version != c_.version(t)) refusals = {c_.version(t), 0};
   const bool force = refusals.count >= 3;
   delta_.clear();
-  const auto r = c_.insert(z, 0.0, 3, sub, t, &delta_, force ? nullptr : &accept);
+  const auto r = c_.insert(ctx_, z, 0.0, 3, sub, t, &delta_, force ? nullptr : &accept);
   switch (r.status) {
     case InsertStatus::inserted:
       ++insertions_;

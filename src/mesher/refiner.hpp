@@ -55,6 +55,7 @@ class Refiner {
   FacetTest facet_test_;
   CellTest cell_test_;
   BucketQueue facet_queue_, cell_queue_;
+  triangulation::Context ctx_;  // the refinement's insertions
   ComplexDelta delta_;
   // Per tetrahedron, the refused insertions of its centre at one version of
   // the slot: a cell refused three times at one version is inserted anyway.

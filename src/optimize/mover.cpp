@@ -81,7 +81,7 @@ Mover::CachedStar& Mover::cached_star(VertexId v) const {
   next_star_ = (next_star_ + 1) % stars_.size();
   c.v = v;
   c.tets.clear();
-  tri_.incident_tets(v, c.tets);
+  tri_.incident_tets(ctx_, v, c.tets);
   c.geometry_valid = false;
   return c;
 }
@@ -230,19 +230,19 @@ std::optional<Vec3> Mover::project(VertexId v, const Vec3& p, const Vec3& n, dou
 bool Mover::apply(VertexId v, const Vec3& p, double w) {
   // With weights a move may hide a vertex (the moved one, or one it comes
   // close to): such a move is refused, the triangulation unchanged.
-  const auto status = tri_.move(v, p, w, triangulation::Triangulation::MoveHiding::refuse);
+  const auto status = tri_.move(ctx_, v, p, w, triangulation::Triangulation::MoveHiding::refuse);
   if (status == triangulation::InsertStatus::rejected) return false;
   forget_stars();
   if (status != triangulation::InsertStatus::inserted)
     throw InternalError("optimizer: vertex " + std::to_string(v) +
                         " left the triangulation when moved (hidden or duplicate)");
-  c_.relabel(tri_.last_removed_tets(), tri_.last_created_tets(), record_);
+  c_.relabel(ctx_.removed(), ctx_.created(), record_);
   return true;
 }
 
 double Mover::created_min() const {
   double m = 180;
-  for (TetId t : tri_.last_created_tets())
+  for (TetId t : ctx_.created())
     if (!tri_.is_infinite(t) && in_mesh(t)) m = std::min(m, angle(t));
   return m;
 }
@@ -251,7 +251,7 @@ double Mover::created_min() const {
 // join surface vertices, and no surface vertex around the change lost all its
 // facets.
 bool Mover::region_sound(VertexId v) const {
-  const auto created = tri_.last_created_tets();
+  const auto created = ctx_.created();
   scratch_.clear();
   for (TetId t : created) {
     const uint8_t mask = c_.complex_mask(t);
@@ -302,8 +302,8 @@ double Mover::exchanged_share(VertexId moved) const {
   auto volume = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     return dot(b - a, cross(c - a, d - a)) / 6.0;
   };
-  const Vec3 before = tri_.point_before_move();
-  tri_.tets_before_move(old_slots_, old_vertices_);
+  const Vec3 before = tri_.point_before_move(ctx_);
+  tri_.tets_before_move(ctx_, old_slots_, old_vertices_);
   double region = 0;
   for (size_t i = 0; i < old_slots_.size(); ++i) {
     const VertexId* q = &old_vertices_[4 * i];
@@ -314,7 +314,7 @@ double Mover::exchanged_share(VertexId moved) const {
     region += vol;
     add(std::max(record_.label_before(old_slots_[i]), 0), -vol);
   }
-  for (TetId t : tri_.last_created_tets()) {
+  for (TetId t : ctx_.created()) {
     if (tri_.is_infinite(t)) continue;
     const VertexId* q = tri_.vertices(t);
     add(std::max(c_.label(t), 0),
@@ -342,18 +342,17 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
   if (good && max_exchange < INFINITY) good = exchanged_share(v) <= max_exchange;
   if (!good) {
     ++undone_;
-    tri_.undo_move();
+    tri_.undo_move(ctx_);
     forget_stars();
-    c_.restore(tri_.last_removed_tets(), tri_.last_created_tets(), tri_.last_undo_origins(),
-               record_);
+    c_.restore(ctx_.removed(), ctx_.created(), ctx_.undo_origins(), record_);
     return false;
   }
   c_.refacet(record_);
   if (region_sound(v)) return true;
   ++undone_;
-  tri_.undo_move();
+  tri_.undo_move(ctx_);
   forget_stars();
-  c_.update(tri_.last_removed_tets(), tri_.last_created_tets());
+  c_.update(ctx_.removed(), ctx_.created());
   return false;
 }
 

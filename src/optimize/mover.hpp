@@ -51,6 +51,11 @@ class Mover {
   double star_min_at(VertexId v, const Vec3& p, double beat = -1) const;
   // The tetrahedra around v (finite and infinite), cached until the next move.
   const std::vector<TetId>& star(VertexId v) const { return cached_star(v).tets; }
+  // The vertices adjacent to v (kGhost included when v is on the hull),
+  // appended to out.
+  void adjacent_vertices(VertexId v, std::vector<VertexId>& out) const {
+    tri_.adjacent_vertices(ctx_, v, out);
+  }
   double shortest_edge(VertexId v) const;
   // Smallest angle over all tetrahedra of the mesh.
   double mesh_min() const;
@@ -98,7 +103,7 @@ class Mover {
                 double* created_min = nullptr, double max_exchange = INFINITY);
 
   // Tetrahedra the last kept move created (alive now).
-  std::span<const TetId> last_created() const { return tri_.last_created_tets(); }
+  std::span<const TetId> last_created() const { return ctx_.created(); }
 
   size_t attempts() const { return attempts_; }
   size_t undone() const { return undone_; }
@@ -116,6 +121,9 @@ class Mover {
   mesher::MeshComplex& c_;
   triangulation::Triangulation& tri_;
   mesher::MoveRecord record_;  // what the last move's relabelling replaced
+  // The moves' and the queries' context (the queries only mark tetrahedra:
+  // they may run from const members).
+  mutable triangulation::Context ctx_;
   const Domain& domain_;
   struct StarTet {
     TetId t;

@@ -120,7 +120,7 @@ std::vector<uint8_t> smoothable(const Mover& m) {
   for (VertexId v = 0; v < may.size(); ++v) {
     if (!tri.is_active(v) || !m.on_surface(v) || m.on_one_patch(v)) continue;
     around.clear();
-    tri.adjacent_vertices(v, around);
+    m.adjacent_vertices(v, around);
     for (VertexId u : around)
       if (u != triangulation::kGhost && m.on_surface(u)) may[u] = 0;
   }
@@ -229,7 +229,7 @@ OptimizerReport smooth(Mover& m, Smoother kind, const SmootherOptions& o,
       active.resize(tri.vertex_capacity(), 0);
       active[v] = 1;
       around.clear();
-      tri.adjacent_vertices(v, around);
+      m.adjacent_vertices(v, around);
       for (VertexId u : around)
         if (u != triangulation::kGhost && may_move(u)) active[u] = 1;
     }
