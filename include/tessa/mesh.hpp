@@ -63,6 +63,9 @@ struct RefinementStats {
   size_t hidden_points = 0;    // refinement points hidden by weighted vertices (not inserted)
   size_t hidden_vertices = 0;  // vertices that an inserted point hid (they left the mesh)
   size_t weights_reset = 0;    // refine_mesh: input weights (exudation) set back to 0 first
+  // Curve edges of an input mesh (refine_mesh, the standalone optimizers) that
+  // are no edge of the triangulation of its vertices: not kept.
+  size_t input_edges_dropped = 0;
   // Queries that reached the domain oracle (initial sampling excluded).
   uint64_t subdomain_queries = 0, intersect_queries = 0;
 };

@@ -274,6 +274,7 @@ std::string stats_json(const Mesh& mesh) {
                                    {"hidden_points", r.hidden_points},
                                    {"hidden_vertices", r.hidden_vertices},
                                    {"weights_reset", r.weights_reset},
+                                   {"input_edges_dropped", r.input_edges_dropped},
                                    {"subdomain_queries", r.subdomain_queries},
                                    {"intersect_queries", r.intersect_queries}})
       .reports("optimizers", mesh.optimization)

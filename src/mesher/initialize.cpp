@@ -52,6 +52,13 @@ void initialize_from_mesh(MeshComplex& complex, const Mesh& mesh, uint64_t seed,
   check_size(mesh.vertex_weight.size(), "vertex weights");
   check_size(mesh.vertex_dimension.size(), "vertex dimensions");
   check_size(mesh.vertex_index.size(), "vertex indices");
+  if (mesh.edge_curve.size() != mesh.edges.size())
+    throw InputError(caller + ": the mesh has " + std::to_string(mesh.edge_curve.size()) +
+                     " edge curves for " + std::to_string(mesh.edges.size()) + " edges");
+  for (const auto& e : mesh.edges)
+    if (e[0] >= n || e[1] >= n)
+      throw InputError(caller + ": an edge of the mesh names vertex " +
+                       std::to_string(std::max(e[0], e[1])) + " of " + std::to_string(n));
   std::vector<double> w;
   if (weights == InputWeights::keep) {
     w = mesh.vertex_weight;
@@ -70,6 +77,17 @@ void initialize_from_mesh(MeshComplex& complex, const Mesh& mesh, uint64_t seed,
                        mesh.vertex_index.empty() ? 0 : mesh.vertex_index[i]);
   }
   stats.initial_points_merged += n - tri.number_of_vertices();
+  // Curve edges come along when they are edges of the new triangulation
+  // (always, for a mesh Tessa made); the others are counted.
+  for (size_t e = 0; e < mesh.edges.size(); ++e) {
+    const VertexId a = ids[mesh.edges[e][0]], b = ids[mesh.edges[e][1]];
+    TetId t;
+    int i, j;
+    if (a != kNoVertex && b != kNoVertex && a != b && tri.find_edge(ctx, a, b, t, i, j))
+      complex.set_curve_edge(a, b, e < mesh.edge_curve.size() ? mesh.edge_curve[e] : 1);
+    else
+      ++stats.input_edges_dropped;
+  }
   complex.rebuild();
 }
 

@@ -22,10 +22,12 @@ void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats
 // Delaunay triangulation; the optimization stage exudes again).
 enum class InputWeights { keep, reset };
 
-// Inserts the vertices of `mesh` with their dimension and index and computes
-// the complex. `caller` names the API call in errors: InputError for a mesh
-// without vertices or with coplanar ones, or with per-vertex arrays of the
-// wrong size.
+// Inserts the vertices of `mesh` with their dimension and index, keeps its
+// curve edges that are edges of the new triangulation (the others are
+// counted in stats.input_edges_dropped) and computes the complex. `caller`
+// names the API call in errors: InputError for a mesh without vertices or
+// with coplanar ones, with per-vertex or per-edge arrays of the wrong size,
+// or an edge naming a vertex that does not exist.
 void initialize_from_mesh(MeshComplex& complex, const Mesh& mesh, uint64_t seed,
                           InputWeights weights, const std::string& caller, RefinementStats& stats);
 

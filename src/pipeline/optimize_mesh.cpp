@@ -19,8 +19,8 @@ template <class Run>
 void on_complex(Mesh& mesh, const Domain& domain, uint64_t seed, const char* caller, Run&& run) {
   const auto t0 = std::chrono::steady_clock::now();
   mesher::MeshComplex complex(domain);
-  RefinementStats unused;
-  mesher::initialize_from_mesh(complex, mesh, seed, mesher::InputWeights::keep, caller, unused);
+  RefinementStats initial;
+  mesher::initialize_from_mesh(complex, mesh, seed, mesher::InputWeights::keep, caller, initial);
   std::vector<OptimizerReport> reports;
   {
     optimize::Mover mover(complex);
@@ -30,6 +30,7 @@ void on_complex(Mesh& mesh, const Domain& domain, uint64_t seed, const char* cal
   out.stop_reason = mesh.stop_reason;
   out.times = mesh.times;
   out.refinement = mesh.refinement;
+  out.refinement.input_edges_dropped += initial.input_edges_dropped;
   out.optimization = mesh.optimization;
   out.optimization.insert(out.optimization.end(), reports.begin(), reports.end());
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "mesher/initialize.hpp"
@@ -136,6 +137,32 @@ TEST(Pipeline, EveryStageIsTimed) {
                                m.times.optimize + m.times.extract);
   EXPECT_GT(m.refinement.facet_centres + m.refinement.cell_centres, 100u);
   EXPECT_GT(m.refinement.subdomain_queries, m.vertices.size());
+}
+
+// Curve edges of an input mesh come through the standalone optimizers when
+// they are edges of its vertices' triangulation; the others are counted.
+TEST(Pipeline, InputCurveEdgesAreKeptOrCounted) {
+  const auto d = ball();
+  MeshOptions o;
+  o.optimize = OptimizeOptions::none();
+  Mesh m = make_mesh(*d, sphere_criteria(0.3), o);
+  const auto& t = m.tetrahedra[0];
+  m.edges = {{t[0], t[1]}, {t[2], t[3]}};
+  m.edge_curve = {1, 2};
+  // Two vertices far apart: no edge of the triangulation.
+  uint32_t far = 0;
+  for (uint32_t v = 0; v < m.vertices.size(); ++v)
+    if (squared_distance(m.vertices[v], m.vertices[t[0]]) >
+        squared_distance(m.vertices[far], m.vertices[t[0]]))
+      far = v;
+  m.edges.push_back({t[0], far});
+  m.edge_curve.push_back(3);
+  optimize_mesh(m, *d, OptimizeOptions::none());
+  ASSERT_EQ(m.edges.size(), 2u);
+  EXPECT_EQ(m.refinement.input_edges_dropped, 1u);
+  EXPECT_EQ(std::set<int32_t>(m.edge_curve.begin(), m.edge_curve.end()), (std::set<int32_t>{1, 2}));
+  m.edge_curve.pop_back();
+  EXPECT_THROW(optimize_mesh(m, *d, OptimizeOptions::none()), InputError);
 }
 
 // Beyond the criteria that guarantee termination refinement used to run for
