@@ -6,6 +6,7 @@
 // polyhedral, image and hybrid domains answer the same questions.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -96,10 +97,12 @@ class Domain {
 
   // At least about n points on the boundary, with at least one (and a few
   // when it has room for them) on every connected component of it that is
-  // larger than the sampling resolution. Deterministic. An empty result means
-  // the domain has no boundary at that resolution (it is empty, or smaller
-  // than the sampling): the mesher reports it as DomainError.
-  virtual std::vector<SurfacePoint> initial_points(int n) const = 0;
+  // larger than the sampling resolution. Deterministic for a given seed (the
+  // run's MeshOptions::seed): a domain may use it to vary its sample, so that
+  // another seed draws another valid mesh. An empty result means the domain
+  // has no boundary at that resolution (it is empty, or smaller than the
+  // sampling): the mesher reports it as DomainError.
+  virtual std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const = 0;
 
   // The pair of subdomains a patch separates (first < second; 0 = outside);
   // {0, 0} for an index that is no patch of this domain. Patch indices are

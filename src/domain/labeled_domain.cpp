@@ -265,7 +265,7 @@ std::pair<int, int> LabeledDomain::patch_sides(int patch) const {
   return sides;
 }
 
-std::vector<SurfacePoint> LabeledDomain::initial_points(int n) const {
+std::vector<SurfacePoint> LabeledDomain::initial_points(int n, uint64_t /*seed*/) const {
   std::vector<SurfacePoint> points = sample_boundary(n, kBaseResolution);
   // Resample when the grid is too coarse for n (a few points lost to the
   // duplicate filter do not count) or saw no boundary at all.

@@ -71,7 +71,8 @@ class LabeledDomain final : public Domain {
   // smaller than about a cell of the 128 grid (1/64 of the sphere's radius).
   // Crossings are found between differing labels only.
   bool crossings_follow_labels() const override { return true; }
-  std::vector<SurfacePoint> initial_points(int n) const override;
+  // The seed is not used yet: the sample is the same for every seed.
+  std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const override;
   std::pair<int, int> patch_sides(int patch) const override;
   double error_bound() const override { return error_bound_; }
 

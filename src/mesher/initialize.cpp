@@ -20,7 +20,7 @@ constexpr int kInitialPoints = 24;
 }  // namespace
 
 void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats) {
-  const std::vector<SurfacePoint> pts = complex.domain().initial_points(kInitialPoints);
+  const std::vector<SurfacePoint> pts = complex.domain().initial_points(kInitialPoints, seed);
   if (pts.empty())
     throw DomainError(
         "the domain is empty: no boundary point was found in its bounding box (check the "

@@ -53,7 +53,7 @@ int ball_of(const Vec3& p, double tolerance) {
 TEST(InitialPoints, EveryComponentOfDisjointBalls) {
   auto d = balls_domain();
   for (int n : {0, 1, 20, 200}) {
-    const std::vector<SurfacePoint> points = d->initial_points(n);
+    const std::vector<SurfacePoint> points = d->initial_points(n, 1);
     std::vector<int> per_ball(kBalls.size(), 0);
     for (const SurfacePoint& s : points) {
       const int b = ball_of(s.point, d->error_bound());
@@ -89,7 +89,7 @@ TEST(InitialPoints, ThinTorusAllAround) {
   auto d = make_implicit_domain(
       [](const Vec3& p) { return sq(std::hypot(p.x, p.y) - R) + sq(p.z) - sq(r); },
       {{0, 0, 0}, 1.5});
-  const std::vector<SurfacePoint> points = d->initial_points(50);
+  const std::vector<SurfacePoint> points = d->initial_points(50, 1);
   ASSERT_GE(points.size(), 50u);
   std::set<int> sectors;
   for (const SurfacePoint& s : points) {
@@ -104,7 +104,7 @@ TEST(InitialPoints, ThinTorusAllAround) {
 TEST(InitialPoints, SpreadOverASphere) {
   auto d =
       make_implicit_domain([](const Vec3& p) { return squared_norm(p) - 1.0; }, {{0, 0, 0}, 2.0});
-  const std::vector<SurfacePoint> points = d->initial_points(100);
+  const std::vector<SurfacePoint> points = d->initial_points(100, 1);
   EXPECT_GE(points.size(), 100u);
   EXPECT_LE(points.size(), 200u);
   double closest = std::numeric_limits<double>::infinity();
@@ -126,16 +126,16 @@ TEST(InitialPoints, SpreadOverASphere) {
 TEST(InitialPoints, ManyPointsRefineTheGrid) {
   auto d =
       make_implicit_domain([](const Vec3& p) { return squared_norm(p) - 0.25; }, {{0, 0, 0}, 1.0});
-  const std::vector<SurfacePoint> points = d->initial_points(3000);
+  const std::vector<SurfacePoint> points = d->initial_points(3000, 1);
   EXPECT_GE(points.size(), 3000u);
 }
 
 TEST(InitialPoints, Deterministic) {
   auto a = balls_domain();
   auto b = balls_domain();
-  const auto pa = a->initial_points(60);
-  const auto pb = b->initial_points(60);
-  const auto pa2 = a->initial_points(60);
+  const auto pa = a->initial_points(60, 1);
+  const auto pb = b->initial_points(60, 1);
+  const auto pa2 = a->initial_points(60, 1);
   ASSERT_EQ(pa.size(), pb.size());
   ASSERT_EQ(pa.size(), pa2.size());
   for (std::size_t i = 0; i < pa.size(); ++i) {
@@ -150,7 +150,7 @@ TEST(InitialPoints, MultiDomainPatches) {
   auto d = make_multi_domain({[](const Vec3& p) { return squared_norm(p) - 0.25; },
                               [](const Vec3& p) { return squared_norm(p) - 1.0; }},
                              {{0, 0, 0}, 1.25}, {"--", "+-"});
-  const auto points = d->initial_points(40);
+  const auto points = d->initial_points(40, 1);
   int inner = 0, outer = 0;
   for (const SurfacePoint& s : points) {
     const auto [lo, hi] = d->patch_sides(s.patch);
@@ -170,7 +170,7 @@ TEST(InitialPoints, MultiDomainPatches) {
 
 TEST(InitialPoints, EmptyDomain) {
   auto d = make_implicit_domain([](const Vec3&) { return 1.0; }, {{0, 0, 0}, 1.0});
-  EXPECT_TRUE(d->initial_points(20).empty());
+  EXPECT_TRUE(d->initial_points(20, 1).empty());
   // Smaller than the sampling grid: empty too (documented).
   auto tiny = make_implicit_domain(
       [](const Vec3& p) {
@@ -178,7 +178,7 @@ TEST(InitialPoints, EmptyDomain) {
       },
       {{0, 0, 0}, 1.0});
   EXPECT_EQ(tiny->subdomain({0.013, 0.017, 0.011}), 1);
-  EXPECT_TRUE(tiny->initial_points(20).empty());
+  EXPECT_TRUE(tiny->initial_points(20, 1).empty());
 }
 
 TEST(InitialPoints, ResolutionIsChecked) {

@@ -224,7 +224,7 @@ TEST(ImplicitDomain, NaNNamesThePoint) {
   EXPECT_NE(message.find("implicit function returned NaN at (0.5, 0, 1.25)"), std::string::npos)
       << message;
   EXPECT_THROW(d->intersect({0, 0, 0}, {1.5, 0, 0}), DomainError);
-  EXPECT_THROW(d->initial_points(10), DomainError);
+  EXPECT_THROW(d->initial_points(10, 1), DomainError);
   EXPECT_THROW(d->subdomain({std::nan(""), 0, 0}), DomainError);
   EXPECT_THROW(d->intersect({0, 0, 0}, {std::numeric_limits<double>::infinity(), 0, 0}),
                DomainError);

@@ -55,7 +55,7 @@ TEST(Shapes, InsideTheirBoundingSphere) {
 TEST(Shapes, NonEmptyWithInitialPoints) {
   for (const Shape& s : builtin_shapes()) {
     auto d = make_shape_domain(s);
-    const std::vector<SurfacePoint> points = d->initial_points(30);
+    const std::vector<SurfacePoint> points = d->initial_points(30, 1);
     ASSERT_GE(points.size(), 30u) << s.name;
     std::set<int> labels;
     for (const SurfacePoint& p : points) {

@@ -90,8 +90,8 @@ class MovableBall final : public Domain {
     return inner_->intersect(a, b);
   }
   bool crossings_follow_labels() const override { return follow_; }
-  std::vector<SurfacePoint> initial_points(int n) const override {
-    return inner_->initial_points(n);
+  std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const override {
+    return inner_->initial_points(n, seed);
   }
   std::pair<int, int> patch_sides(int patch) const override { return inner_->patch_sides(patch); }
   double error_bound() const override { return inner_->error_bound(); }

@@ -216,8 +216,8 @@ class FeaturedBall final : public Domain {
   std::optional<SurfacePoint> intersect(const Vec3& a, const Vec3& b) const override {
     return inner_->intersect(a, b);
   }
-  std::vector<SurfacePoint> initial_points(int n) const override {
-    return inner_->initial_points(n);
+  std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const override {
+    return inner_->initial_points(n, seed);
   }
   std::pair<int, int> patch_sides(int patch) const override { return inner_->patch_sides(patch); }
   double error_bound() const override { return inner_->error_bound(); }
