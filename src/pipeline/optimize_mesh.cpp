@@ -39,46 +39,45 @@ void on_complex(Mesh& mesh, const Domain& domain, uint64_t seed, const char* cal
   mesh = std::move(out);
 }
 
+// One optimizer: its report, also appended to mesh.optimization.
+template <class Run>
+OptimizerReport one(Mesh& mesh, const Domain& domain, uint64_t seed, const char* caller,
+                    Run&& run) {
+  on_complex(mesh, domain, seed, caller,
+             [&](optimize::Mover& m, std::vector<OptimizerReport>& r) { r.push_back(run(m)); });
+  return mesh.optimization.back();
+}
+
 }  // namespace
 
 OptimizerReport odt_optimize_mesh(Mesh& mesh, const Domain& domain, const SmootherOptions& options,
                                   uint64_t seed) {
   pipeline::check_smoother(options, "odt");
-  on_complex(mesh, domain, seed, "odt_optimize_mesh",
-             [&](optimize::Mover& m, std::vector<OptimizerReport>& r) {
-               r.push_back(optimize::smooth(m, optimize::Smoother::odt, options, {}));
-             });
-  return mesh.optimization.back();
+  return one(mesh, domain, seed, "odt_optimize_mesh", [&](optimize::Mover& m) {
+    return optimize::smooth(m, optimize::Smoother::odt, options, {});
+  });
 }
 
 OptimizerReport lloyd_optimize_mesh(Mesh& mesh, const Domain& domain,
                                     const SmootherOptions& options, uint64_t seed) {
   pipeline::check_smoother(options, "lloyd");
-  on_complex(mesh, domain, seed, "lloyd_optimize_mesh",
-             [&](optimize::Mover& m, std::vector<OptimizerReport>& r) {
-               r.push_back(optimize::smooth(m, optimize::Smoother::lloyd, options, {}));
-             });
-  return mesh.optimization.back();
+  return one(mesh, domain, seed, "lloyd_optimize_mesh", [&](optimize::Mover& m) {
+    return optimize::smooth(m, optimize::Smoother::lloyd, options, {});
+  });
 }
 
 OptimizerReport perturb_mesh(Mesh& mesh, const Domain& domain, const PerturberOptions& options,
                              uint64_t seed) {
   pipeline::check_perturber(options);
-  on_complex(mesh, domain, seed, "perturb_mesh",
-             [&](optimize::Mover& m, std::vector<OptimizerReport>& r) {
-               r.push_back(optimize::perturb(m, options, seed, {}));
-             });
-  return mesh.optimization.back();
+  return one(mesh, domain, seed, "perturb_mesh",
+             [&](optimize::Mover& m) { return optimize::perturb(m, options, seed, {}); });
 }
 
 OptimizerReport exude_mesh(Mesh& mesh, const Domain& domain, const ExuderOptions& options,
                            uint64_t seed) {
   pipeline::check_exuder(options);
-  on_complex(mesh, domain, seed, "exude_mesh",
-             [&](optimize::Mover& m, std::vector<OptimizerReport>& r) {
-               r.push_back(optimize::exude(m, options, {}));
-             });
-  return mesh.optimization.back();
+  return one(mesh, domain, seed, "exude_mesh",
+             [&](optimize::Mover& m) { return optimize::exude(m, options, {}); });
 }
 
 void optimize_mesh(Mesh& mesh, const Domain& domain, const OptimizeOptions& options,

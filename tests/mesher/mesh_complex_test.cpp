@@ -12,6 +12,7 @@
 #include <set>
 #include <vector>
 
+#include "common/criteria.hpp"
 #include "mesher/initialize.hpp"
 #include "mesher/mesh_complex.hpp"
 #include "mesher/refiner.hpp"
@@ -20,22 +21,12 @@
 namespace tessa::mesher {
 namespace {
 
-MeshCriteria criteria(double s) {
-  MeshCriteria c;
-  c.facet.angle = 30;
-  c.facet.size = s;
-  c.facet.distance = s / 10;
-  c.cell.radius_edge_ratio = 2;
-  c.cell.size = s;
-  return c;
-}
-
 // A complex refined without optimization.
 std::unique_ptr<MeshComplex> refined(const Domain& domain, double s, RefinementStats& stats,
                                      const MeshOptions& options = {}) {
   auto c = std::make_unique<MeshComplex>(domain);
   initialize_from_domain(*c, options.seed, stats);
-  const MeshCriteria k = criteria(s);
+  const MeshCriteria k = test::sphere_criteria(s);
   Refiner(*c, k, options).refine(stats);
   return c;
 }
@@ -144,7 +135,7 @@ TEST(MeshComplex, RefinementCountsAddUp) {
   EXPECT_GT(c->oracle_counts().subdomain, 0u);
   EXPECT_GT(c->oracle_counts().intersect, 0u);
   // Nothing is left to refine, but for what could not be inserted.
-  const BadElements bad = count_bad_elements(*c, criteria(0.1));
+  const BadElements bad = count_bad_elements(*c, test::sphere_criteria(0.1));
   EXPECT_LE(bad.facets, stats.duplicate_facet_centres);
   EXPECT_LE(bad.cells, stats.duplicate_cell_centres);
 }

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "common/criteria.hpp"
 #include "geometry/constructions.hpp"
 #include "geometry/predicates.hpp"
 #include "tessa/tessa.hpp"
@@ -15,20 +16,12 @@
 namespace tessa {
 namespace {
 
+using test::sphere_criteria;
+
 constexpr double kPi = 3.14159265358979323846;
 
 double sphere_f(const Vec3& p) {
   return p.x * p.x + p.y * p.y + p.z * p.z - 1.0;
-}
-
-MeshCriteria sphere_criteria(double s) {
-  MeshCriteria c;
-  c.facet.angle = 30;
-  c.facet.size = s;
-  c.facet.distance = s / 10;
-  c.cell.radius_edge_ratio = 2;
-  c.cell.size = s;
-  return c;
 }
 
 MeshOptions no_optimization() {

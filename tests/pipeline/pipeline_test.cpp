@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "common/criteria.hpp"
 #include "mesher/initialize.hpp"
 #include "mesher/mesh_complex.hpp"
 #include "mesher/refiner.hpp"
@@ -16,15 +17,7 @@
 namespace tessa {
 namespace {
 
-MeshCriteria sphere_criteria(double s) {
-  MeshCriteria c;
-  c.facet.angle = 30;
-  c.facet.size = s;
-  c.facet.distance = s / 10;
-  c.cell.radius_edge_ratio = 2;
-  c.cell.size = s;
-  return c;
-}
+using test::sphere_criteria;
 
 std::unique_ptr<Domain> ball() {
   return make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2.0});
