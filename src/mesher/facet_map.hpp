@@ -1,5 +1,5 @@
-// A flat hash map from packed facet slots (4 * tet + facet) to the facet's
-// surface data (mesher layer). Open addressing with linear probing and
+// A flat hash map from facet slots (triangulation::FacetSlot, 4 * tet +
+// facet) to the facet's surface data (mesher layer). Open addressing with linear probing and
 // backward-shift deletion: one array, no allocation per entry; the facets of
 // the restricted complex are a few percent of all facets, so the table stays
 // small and in cache where a node-based map took a tenth of the run.
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tessa/vec3.hpp"
+#include "triangulation/triangulation.hpp"
 
 namespace tessa::mesher {
 
@@ -19,7 +20,8 @@ struct FacetInfo {
 
 class FacetMap {
  public:
-  static constexpr uint32_t kEmpty = UINT32_MAX;
+  using FacetSlot = triangulation::FacetSlot;
+  static constexpr uint32_t kEmpty = FacetSlot::kNone;  // a packed slot never is
 
   FacetMap() : slots_(64) {}
 
@@ -30,14 +32,16 @@ class FacetMap {
   }
 
   // The entry of `key`, or nullptr.
-  const FacetInfo* find(uint32_t key) const {
+  const FacetInfo* find(FacetSlot slot) const {
+    const uint32_t key = slot.packed;
     for (size_t i = home(key);; i = (i + 1) & mask()) {
       if (slots_[i].key == key) return &slots_[i].value;
       if (slots_[i].key == kEmpty) return nullptr;
     }
   }
 
-  void set(uint32_t key, const FacetInfo& value) {
+  void set(FacetSlot slot, const FacetInfo& value) {
+    const uint32_t key = slot.packed;
     if (2 * (size_ + 1) > slots_.size()) grow();
     for (size_t i = home(key);; i = (i + 1) & mask()) {
       if (slots_[i].key == key) {
@@ -52,7 +56,8 @@ class FacetMap {
     }
   }
 
-  void erase(uint32_t key) {
+  void erase(FacetSlot slot) {
+    const uint32_t key = slot.packed;
     size_t i = home(key);
     while (slots_[i].key != key) {
       if (slots_[i].key == kEmpty) return;
@@ -73,11 +78,11 @@ class FacetMap {
     --size_;
   }
 
-  // Calls f(key, value) for every entry, in table order.
+  // Calls f(slot, value) for every entry, in table order.
   template <class F>
   void for_each(F&& f) const {
     for (const auto& s : slots_)
-      if (s.key != kEmpty) f(s.key, s.value);
+      if (s.key != kEmpty) f(FacetSlot::from_packed(s.key), s.value);
   }
 
  private:
@@ -94,7 +99,7 @@ class FacetMap {
     old.swap(slots_);
     size_ = 0;
     for (const auto& s : old)
-      if (s.key != kEmpty) set(s.key, s.value);
+      if (s.key != kEmpty) set(FacetSlot::from_packed(s.key), s.value);
   }
 
   std::vector<Slot> slots_;

@@ -9,13 +9,13 @@ namespace tessa::mesher {
 
 using triangulation::kFacet;
 
-std::vector<uint32_t> non_manifold_facets(const MeshComplex& complex, Manifold manifold) {
+std::vector<FacetSlot> non_manifold_facets(const MeshComplex& complex, Manifold manifold) {
   if (manifold == Manifold::non_manifold) return {};
   const Triangulation& tri = complex.triangulation();
-  std::map<std::pair<VertexId, VertexId>, std::vector<uint32_t>> edges;
-  std::map<VertexId, std::vector<uint32_t>> around;
+  std::map<std::pair<VertexId, VertexId>, std::vector<FacetSlot>> edges;
+  std::map<VertexId, std::vector<FacetSlot>> around;
   complex.for_each_facet([&](TetId t, int f, const FacetInfo&) {
-    const uint32_t slot = facet_slot(t, f);
+    const FacetSlot slot(t, f);
     VertexId v[3];
     for (int i = 0; i < 3; ++i) v[i] = tri.vertex(t, kFacet[f][i]);
     for (int i = 0; i < 3; ++i) {
@@ -24,7 +24,7 @@ std::vector<uint32_t> non_manifold_facets(const MeshComplex& complex, Manifold m
       around[v[i]].push_back(slot);
     }
   });
-  std::vector<uint32_t> bad;
+  std::vector<FacetSlot> bad;
   for (const auto& [e, fs] : edges) {
     const bool boundary = fs.size() == 1;
     if (fs.size() > 2 || (boundary && manifold == Manifold::manifold))
@@ -39,8 +39,8 @@ std::vector<uint32_t> non_manifold_facets(const MeshComplex& complex, Manifold m
       while (comp[i] != i) i = comp[i] = comp[comp[i]];
       return i;
     };
-    auto verts = [&](uint32_t slot, VertexId out[3]) {
-      for (int i = 0; i < 3; ++i) out[i] = tri.vertex(slot_tet(slot), kFacet[slot_facet(slot)][i]);
+    auto verts = [&](FacetSlot slot, VertexId out[3]) {
+      for (int i = 0; i < 3; ++i) out[i] = tri.vertex(slot.tet(), kFacet[slot.facet()][i]);
     };
     for (size_t i = 0; i < fs.size(); ++i)
       for (size_t j = i + 1; j < fs.size(); ++j) {
@@ -56,7 +56,7 @@ std::vector<uint32_t> non_manifold_facets(const MeshComplex& complex, Manifold m
     for (size_t i = 0; i < fs.size(); ++i) components += find(int(i)) == int(i);
     if (components > 1) bad.insert(bad.end(), fs.begin(), fs.end());
   }
-  std::sort(bad.begin(), bad.end());
+  std::sort(bad.begin(), bad.end(), [](FacetSlot a, FacetSlot b) { return a.packed < b.packed; });
   bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
   return bad;
 }

@@ -11,10 +11,10 @@
 
 namespace tessa::mesher {
 
-// The facets (packed slots, owner side, sorted) around the edges shared by
+// The facets (owner side, sorted by slot) around the edges shared by
 // more than two facets of the complex, the vertices whose facets form more
 // than one fan, and, for Manifold::manifold, the edges on one facet only.
 // Empty for Manifold::non_manifold.
-std::vector<uint32_t> non_manifold_facets(const MeshComplex& complex, Manifold manifold);
+std::vector<FacetSlot> non_manifold_facets(const MeshComplex& complex, Manifold manifold);
 
 }  // namespace tessa::mesher

@@ -196,7 +196,7 @@ void MeshComplex::label_cell(TetId t) {
 
 void MeshComplex::clear_facet(TetId t, int f) {
   if (cells_[t].rmask >> f & 1) {
-    facets_.erase(facet_slot(t, f));
+    facets_.erase(FacetSlot(t, f));
     cells_[t].rmask &= uint8_t(~(1u << f));
   }
 }
@@ -211,8 +211,8 @@ bool MeshComplex::compute_facet(TetId t, int f) {
   const std::optional<SurfacePoint> s = crossing(q.a, q.b, q.ray);
   if (!s) return false;
   const FacetInfo info{s->point, s->patch};
-  facets_.set(facet_slot(t, f), info);
-  facets_.set(facet_slot(n, g), info);
+  facets_.set(FacetSlot(t, f), info);
+  facets_.set(FacetSlot(n, g), info);
   cells_[t].rmask |= uint8_t(1u << f);
   cells_[n].rmask |= uint8_t(1u << g);
   return true;
@@ -232,7 +232,7 @@ void MeshComplex::rebuild(ComplexDelta* delta) {
   for (TetId t : all)
     for (int f = 0; f < 4; ++f)
       if (t < tri_.neighbor(t, f) && compute_facet(t, f) && delta)
-        delta->facets.push_back(facet_slot(t, f));
+        delta->facets.push_back(FacetSlot(t, f));
 }
 
 void MeshComplex::update(std::span<const TetId> removed, std::span<const TetId> created,
@@ -241,7 +241,7 @@ void MeshComplex::update(std::span<const TetId> removed, std::span<const TetId> 
   for (TetId t : removed) {
     const uint8_t mask = cells_[t].rmask;
     for (int f = 0; f < 4; ++f)
-      if (mask >> f & 1) facets_.erase(facet_slot(t, f));
+      if (mask >> f & 1) facets_.erase(FacetSlot(t, f));
     cells_[t].rmask = 0;
   }
   if (++stamp_ == 0) {  // wrapped: no cell may keep an old stamp that matches
@@ -259,7 +259,7 @@ void MeshComplex::update(std::span<const TetId> removed, std::span<const TetId> 
     for (int f = 0; f < 4; ++f) {
       const TetId n = tri_.neighbor(t, f);
       if ((t < n || cells_[n].stamp != stamp_) && compute_facet(t, f) && delta)
-        delta->facets.push_back(facet_slot(t, f));
+        delta->facets.push_back(FacetSlot(t, f));
     }
 }
 
@@ -287,8 +287,8 @@ void MeshComplex::relabel(std::span<const TetId> removed, std::span<const TetId>
     s.data = cells_[t];
     for (int f = 0; f < 4; ++f)
       if (cells_[t].rmask >> f & 1) {
-        s.facet[f] = *facets_.find(facet_slot(t, f));
-        facets_.erase(facet_slot(t, f));
+        s.facet[f] = *facets_.find(FacetSlot(t, f));
+        facets_.erase(FacetSlot(t, f));
       }
     cells_[t].rmask = 0;
   }
@@ -329,7 +329,7 @@ void MeshComplex::restore(std::span<const TetId> removed, std::span<const TetId>
     cells_[t] = it->data;
     cells_[t].version = version;
     for (int f = 0; f < 4; ++f)
-      if (it->data.rmask >> f & 1) facets_.set(facet_slot(t, f), it->facet[f]);
+      if (it->data.rmask >> f & 1) facets_.set(FacetSlot(t, f), it->facet[f]);
   }
 }
 

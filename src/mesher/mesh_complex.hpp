@@ -42,24 +42,14 @@ using triangulation::TetId;
 using triangulation::Triangulation;
 using triangulation::VertexId;
 
-// Packed facet slots (4 * tet + facet), as the triangulation's neighbour
-// fields hold them.
-inline uint32_t facet_slot(TetId t, int f) {
-  return 4 * t + uint32_t(f);
-}
-inline TetId slot_tet(uint32_t slot) {
-  return slot >> 2;
-}
-inline int slot_facet(uint32_t slot) {
-  return int(slot & 3);
-}
+using triangulation::FacetSlot;
 
 // What an update brought into the complex, for whoever refines it: the
 // created tetrahedra (labelled) and the facets that entered the complex,
 // each once, named by the side they were computed from.
 struct ComplexDelta {
   std::vector<TetId> cells;
-  std::vector<uint32_t> facets;
+  std::vector<FacetSlot> facets;
   void clear() {
     cells.clear();
     facets.clear();
@@ -160,7 +150,7 @@ class MeshComplex {
   // --- facets of the complex ------------------------------------------------
   bool in_complex(TetId t, int f) const { return cells_[t].rmask >> f & 1; }
   uint8_t complex_mask(TetId t) const { return cells_[t].rmask; }
-  const FacetInfo& facet(TetId t, int f) const { return *facets_.find(facet_slot(t, f)); }
+  const FacetInfo& facet(TetId t, int f) const { return *facets_.find(FacetSlot(t, f)); }
   size_t number_of_facets() const { return facets_.size() / 2; }
   // Whether facet f of t (in the complex) is seen from t: the side with the
   // larger label, or on a tie the side whose opposite vertex has the
@@ -170,8 +160,8 @@ class MeshComplex {
   // Calls f(t, i, info) for every facet of the complex once, from its owner.
   template <class F>
   void for_each_facet(F&& f) const {
-    facets_.for_each([&](uint32_t slot, const FacetInfo& info) {
-      if (owns(slot_tet(slot), slot_facet(slot))) f(slot_tet(slot), slot_facet(slot), info);
+    facets_.for_each([&](FacetSlot slot, const FacetInfo& info) {
+      if (owns(slot.tet(), slot.facet())) f(slot.tet(), slot.facet(), info);
     });
   }
 

@@ -116,7 +116,7 @@ triangulation::ValidityReport MeshComplex::validate() const {
       const std::string name =
           "facet " + std::to_string(f) + " of tetrahedron " + std::to_string(t);
       const bool here = in_complex(t, f), there = in_complex(n, g);
-      const FacetInfo* info = facets_.find(facet_slot(t, f));
+      const FacetInfo* info = facets_.find(FacetSlot(t, f));
       if (here != (info != nullptr)) {
         problem = name + ": its mask and the facet table disagree";
         return;
@@ -127,7 +127,7 @@ triangulation::ValidityReport MeshComplex::validate() const {
       }
       if (here) {
         ++stored;
-        const FacetInfo* other = facets_.find(facet_slot(n, g));
+        const FacetInfo* other = facets_.find(FacetSlot(n, g));
         if (!other || !(other->center == info->center) || other->patch != info->patch) {
           problem = name + " holds other data on its two sides";
           return;

@@ -10,7 +10,7 @@ namespace tessa::mesher {
 
 struct RefineEntry {
   double priority;   // squared radius
-  uint32_t slot;     // 4 * tet + facet for facets, tet for cells
+  uint32_t id;       // a FacetSlot's packed value for facets, a TetId for cells
   uint32_t version;  // the tetrahedron's version when queued: a stale entry is skipped
   bool forced;       // refine even if the criteria hold (encroached, topology)
 };

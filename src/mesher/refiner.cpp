@@ -81,7 +81,7 @@ void Refiner::queue_all() {
   tri_.for_each_tet([&](TetId t) {
     all.cells.push_back(t);
     for (int f = 0; f < 4; ++f)
-      if (c_.in_complex(t, f) && t < tri_.neighbor(t, f)) all.facets.push_back(facet_slot(t, f));
+      if (c_.in_complex(t, f) && t < tri_.neighbor(t, f)) all.facets.push_back(FacetSlot(t, f));
   });
   queue(all);
 }
@@ -91,10 +91,10 @@ void Refiner::queue(const ComplexDelta& delta) {
   for (TetId t : delta.cells)
     if (c_.label(t) > 0 && cell_is_bad(t, priority))
       cell_queue_.push({priority, t, c_.version(t), false});
-  for (uint32_t slot : delta.facets) {
-    const TetId t = slot_tet(slot);
-    if (facet_is_bad(t, slot_facet(slot), c_.facet(t, slot_facet(slot)), priority))
-      facet_queue_.push({priority, slot, c_.version(t), false});
+  for (const FacetSlot slot : delta.facets) {
+    const TetId t = slot.tet();
+    if (facet_is_bad(t, slot.facet(), c_.facet(t, slot.facet()), priority))
+      facet_queue_.push({priority, slot.packed, c_.version(t), false});
   }
 }
 
@@ -133,7 +133,7 @@ void Refiner::refine_cell(TetId t, RefinementStats& stats) {
         const VertexId a = tri_.vertex(c, kFacet[f][0]);
         const double r2 = geometry::power_radius2(info.center, tri_.point(a), tri_.weight(a));
         if (facet_test_.encroached_by(squared_distance(z, info.center), r2)) {
-          facet_queue_.push({r2, facet_slot(c, f), c_.version(c), true});
+          facet_queue_.push({r2, FacetSlot(c, f).packed, c_.version(c), true});
           encroached = true;
         }
       }
@@ -200,8 +200,9 @@ StopReason Refiner::refine(RefinementStats& stats) {
       if (stop_requested(why)) return why;
       if (!facet_queue_.empty()) {
         const RefineEntry e = facet_queue_.pop();
-        const TetId t = slot_tet(e.slot);
-        const int f = slot_facet(e.slot);
+        const FacetSlot slot = FacetSlot::from_packed(e.id);
+        const TetId t = slot.tet();
+        const int f = slot.facet();
         if (!tri_.is_tet(t) || c_.version(t) != e.version || !c_.in_complex(t, f)) continue;
         const FacetInfo info = c_.facet(t, f);
         double priority;
@@ -211,7 +212,7 @@ StopReason Refiner::refine(RefinementStats& stats) {
       }
       if (!cell_queue_.empty()) {
         const RefineEntry e = cell_queue_.pop();
-        const TetId t = e.slot;
+        const TetId t = e.id;
         if (!tri_.is_tet(t) || c_.version(t) != e.version || c_.label(t) <= 0) continue;
         refine_cell(t, stats);
         continue;
@@ -222,13 +223,13 @@ StopReason Refiner::refine(RefinementStats& stats) {
     // The facets around non-manifold edges and vertices (and boundary edges,
     // for a closed surface) are refined, as long as that finds any.
     size_t queued = 0;
-    for (uint32_t slot : non_manifold_facets(c_, options_.manifold)) {
-      const TetId t = slot_tet(slot);
-      const FacetInfo& info = c_.facet(t, slot_facet(slot));
-      const VertexId a = tri_.vertex(t, kFacet[slot_facet(slot)][0]);
+    for (const FacetSlot slot : non_manifold_facets(c_, options_.manifold)) {
+      const TetId t = slot.tet();
+      const FacetInfo& info = c_.facet(t, slot.facet());
+      const VertexId a = tri_.vertex(t, kFacet[slot.facet()][0]);
       const double r2 = geometry::power_radius2(info.center, tri_.point(a), tri_.weight(a));
       if (std::sqrt(r2) <= facet_test_.min_size()) continue;
-      facet_queue_.push({r2, slot, c_.version(t), true});
+      facet_queue_.push({r2, slot.packed, c_.version(t), true});
       ++queued;
     }
     if (queued == 0) break;
