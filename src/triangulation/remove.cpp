@@ -75,12 +75,16 @@ void Triangulation::remove_impl(State& S, VertexId v) {
     S.link.insert(std::lower_bound(S.link.begin(), S.link.end(), extra), extra);
   }
 
-  if (!S.sub) S.sub = std::make_unique<Triangulation>();
-  Triangulation& sub = *S.sub;
+  // A new start for each link: the same calls on the same link give the
+  // same sub-triangulation, slot for slot, whatever was removed before.
+  if (!S.sub) S.sub = std::make_unique<State::Sub>();
+  Triangulation& sub = S.sub->tri;
+  Context& sub_ctx = S.sub->ctx;
   sub.clear();
-  sub.reserve(S.link.size());
+  sub_ctx.reset();
+  sub.reserve(sub.state_of(sub_ctx), S.link.size());
   for (VertexId u : S.link) {
-    const InsertResult r = sub.insert(points_[u], weight(u));
+    const InsertResult r = sub.insert(sub_ctx, points_[u], weight(u));
     (void)r;
   }
   if (sub.dimension() != 3 || sub.number_of_vertices() != S.link.size())

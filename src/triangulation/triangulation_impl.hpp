@@ -135,7 +135,13 @@ struct Context::State {
   std::vector<HoleFacet> facets;
   std::vector<FacetSlot> wall;
   std::vector<uint8_t> seen;
-  std::unique_ptr<Triangulation> sub;
+  // The removal's link triangulation and the context it is built through;
+  // made on the first removal, cleared and reset on each one.
+  struct Sub {
+    Triangulation tri;
+    Context ctx;
+  };
+  std::unique_ptr<Sub> sub;
 
   // The edge table for one star, with its slots, mask and stamp held in
   // registers: the star's stores into the records cannot be seen to alias them.
