@@ -40,7 +40,8 @@ TEST(FacetSlot, RoundTripsNearTheLargestIds) {
 TEST(FacetSlot, NamesTheNeighbourAndTheSharedFacet) {
   const auto pts = test::random_cube(300, 5);
   Triangulation t;
-  t.insert_bulk(pts);
+  Context ctx;
+  t.insert_bulk(ctx, pts);
   t.for_each_tet([&](TetId c) {
     for (int f = 0; f < 4; ++f) {
       const FacetSlot s = t.neighbor_slot(c, f);

@@ -1,7 +1,7 @@
 // Triangulation::move's contract (triangulation.hpp): after a move, every
-// live tetrahedron not in last_created_tets() existed before with the same
-// vertices, every tetrahedron that existed before and is not in
-// last_removed_tets() still exists with the same vertices, a move that keeps
+// live tetrahedron not in the context's created() existed before with the
+// same vertices, every tetrahedron that existed before and is not in its
+// removed() still exists with the same vertices, a move that keeps
 // the star's combinatorics reports the star as both lists, and moving a
 // vertex back restores the same tetrahedra. Small and large moves, with and
 // without weights, on random points; validate() after every move.
@@ -60,17 +60,18 @@ struct MoveCounts {
   size_t moves = 0, kept_combinatorics = 0, changed_combinatorics = 0, hidden = 0;
 };
 
-// Moves v to (p, w) and checks the contract of the two lists against the
-// triangulation before the move.
-void move_and_check(Triangulation& t, VertexId v, const Vec3& p, double w, MoveCounts& counts) {
+// Moves v to (p, w) through ctx and checks the contract of ctx's two lists
+// against the triangulation before the move.
+void move_and_check(Triangulation& t, Context& ctx, VertexId v, const Vec3& p, double w,
+                    MoveCounts& counts) {
   const auto before = snapshot(t);
   const auto quads_before = quad_set(t);
   std::vector<TetId> star;
-  t.incident_tets(v, star);
+  t.incident_tets(ctx, v, star);
   const bool hull_vertex =
       std::any_of(star.begin(), star.end(), [&](TetId c) { return t.is_infinite(c); });
 
-  const InsertStatus status = t.move(v, p, w);
+  const InsertStatus status = t.move(ctx, v, p, w);
   ++counts.moves;
   const auto report = t.validate();
   ASSERT_TRUE(report.ok) << "after moving vertex " << v << ": " << report.message;
@@ -83,8 +84,8 @@ void move_and_check(Triangulation& t, VertexId v, const Vec3& p, double w, MoveC
     EXPECT_FALSE(t.is_active(v));
   }
 
-  const std::set<TetId> removed(t.last_removed_tets().begin(), t.last_removed_tets().end());
-  const std::set<TetId> created(t.last_created_tets().begin(), t.last_created_tets().end());
+  const std::set<TetId> removed(ctx.removed().begin(), ctx.removed().end());
+  const std::set<TetId> created(ctx.created().begin(), ctx.created().end());
   // The removed ones existed before; the created ones are alive now.
   for (TetId c : removed) ASSERT_TRUE(existed(before, c)) << "removed " << c << " did not exist";
   for (TetId c : created) ASSERT_TRUE(t.is_tet(c)) << "created " << c << " is not alive";
@@ -128,33 +129,38 @@ VertexId random_active(const Triangulation& t, std::mt19937_64& rng, size_t n) {
   }
 }
 
-Triangulation build(const std::vector<Vec3>& pts, const std::vector<double>& weights) {
+// The triangulation of the points, built through ctx (which the test then
+// moves through).
+Triangulation build(Context& ctx, const std::vector<Vec3>& pts,
+                    const std::vector<double>& weights) {
   Triangulation t;
-  t.insert_bulk(pts, weights, 1, Triangulation::BulkIds::input);
+  t.insert_bulk(ctx, pts, weights, 1, Triangulation::BulkIds::input);
   return t;
 }
 
 constexpr size_t kPoints = 150;
 
-// n moves of random active vertices, each to the point and weight `to(v,
-// rng)` gives, checked by move_and_check; stops at a fatal failure.
+// n moves of random active vertices through ctx, each to the point and
+// weight `to(v, rng)` gives, checked by move_and_check; stops at a fatal
+// failure.
 template <class To>
-MoveCounts move_randomly(Triangulation& t, uint64_t seed, int n, To to) {
+MoveCounts move_randomly(Triangulation& t, Context& ctx, uint64_t seed, int n, To to) {
   std::mt19937_64 rng(seed);
   MoveCounts counts;
   for (int k = 0; k < n; ++k) {
     const VertexId v = random_active(t, rng, kPoints);
     const auto [p, w] = to(v, rng);
-    move_and_check(t, v, p, w, counts);
+    move_and_check(t, ctx, v, p, w, counts);
     if (::testing::Test::HasFatalFailure()) break;
   }
   return counts;
 }
 
 TEST(MoveLists, TinyMovesKeepTheStarAndListIt) {
-  Triangulation t = build(random_cube(kPoints, 5), {});
+  Context ctx;
+  Triangulation t = build(ctx, random_cube(kPoints, 5), {});
   std::uniform_real_distribution<double> u(-1e-6, 1e-6);
-  const MoveCounts counts = move_randomly(t, 11, 150, [&](VertexId v, std::mt19937_64& rng) {
+  const MoveCounts counts = move_randomly(t, ctx, 11, 150, [&](VertexId v, std::mt19937_64& rng) {
     return std::pair{Vec3(t.point(v) + Vec3{u(rng), u(rng), u(rng)}), double(0.0)};
   });
   if (HasFatalFailure()) return;
@@ -163,9 +169,10 @@ TEST(MoveLists, TinyMovesKeepTheStarAndListIt) {
 }
 
 TEST(MoveLists, SmallMovesUnweighted) {
-  Triangulation t = build(random_cube(kPoints, 6), {});
+  Context ctx;
+  Triangulation t = build(ctx, random_cube(kPoints, 6), {});
   std::uniform_real_distribution<double> u(-0.02, 0.02);
-  const MoveCounts counts = move_randomly(t, 12, 200, [&](VertexId v, std::mt19937_64& rng) {
+  const MoveCounts counts = move_randomly(t, ctx, 12, 200, [&](VertexId v, std::mt19937_64& rng) {
     return std::pair{Vec3(t.point(v) + Vec3{u(rng), u(rng), u(rng)}), double(0.0)};
   });
   if (HasFatalFailure()) return;
@@ -176,10 +183,11 @@ TEST(MoveLists, SmallMovesUnweighted) {
 }
 
 TEST(MoveLists, LargeMovesUnweighted) {
-  Triangulation t = build(random_cube(kPoints, 7), {});
+  Context ctx;
+  Triangulation t = build(ctx, random_cube(kPoints, 7), {});
   // Anywhere in and around the cube: vertices join and leave the hull.
   std::uniform_real_distribution<double> u(-0.3, 1.3);
-  const MoveCounts counts = move_randomly(t, 13, 150, [&](VertexId, std::mt19937_64& rng) {
+  const MoveCounts counts = move_randomly(t, ctx, 13, 150, [&](VertexId, std::mt19937_64& rng) {
     return std::pair{Vec3{u(rng), u(rng), u(rng)}, 0.0};
   });
   if (HasFatalFailure()) return;
@@ -207,7 +215,8 @@ TEST(MoveLists, EveryPathGivesTheTriangulationOfThePoints) {
   for (const bool weighted : {false, true}) {
     SCOPED_TRACE(weighted ? "weighted" : "unweighted");
     const auto weights = weighted ? random_weights(kPoints, kMaxWeight, 3) : std::vector<double>{};
-    Triangulation t = build(random_cube(kPoints, 21), weights);
+    Context ctx;
+    Triangulation t = build(ctx, random_cube(kPoints, 21), weights);
     std::mt19937_64 rng(22);
     std::uniform_real_distribution<double> u(-0.06, 0.06);
     MoveCounts counts;
@@ -216,13 +225,13 @@ TEST(MoveLists, EveryPathGivesTheTriangulationOfThePoints) {
       const Vec3 step{u(rng), u(rng), u(rng)};
       if (k % 3 == 2) {  // moved and undone: the same tetrahedra as before
         const auto quads = quad_set(t);
-        ASSERT_EQ(t.move(v, t.point(v) + step, t.weight(v)), InsertStatus::inserted);
-        t.undo_move();
+        ASSERT_EQ(t.move(ctx, v, t.point(v) + step, t.weight(v)), InsertStatus::inserted);
+        t.undo_move(ctx);
         ASSERT_TRUE(t.validate().ok);
         ASSERT_EQ(quad_set(t), quads) << "undo of move " << k;
         continue;
       }
-      move_and_check(t, v, t.point(v) + step, t.weight(v), counts);
+      move_and_check(t, ctx, v, t.point(v) + step, t.weight(v), counts);
       if (HasFatalFailure()) return;
       if (k % 10 != 9) continue;
       std::vector<Vec3> pts;
@@ -232,10 +241,11 @@ TEST(MoveLists, EveryPathGivesTheTriangulationOfThePoints) {
         ws.push_back(t.weight(x));
       }
       Triangulation fresh;
-      for (size_t i = 0; i < pts.size(); ++i) fresh.insert(pts[i], ws[i]);
+      Context fresh_ctx;  // fresh's own: ctx's lists stay those of t's moves
+      for (size_t i = 0; i < pts.size(); ++i) fresh.insert(fresh_ctx, pts[i], ws[i]);
       ASSERT_EQ(quad_set(fresh), quad_set(t)) << "after move " << k;
     }
-    const auto& st = t.move_stats();
+    const auto& st = ctx.move_stats();
     EXPECT_GT(st.in_place, 0u);
     EXPECT_GT(st.recone - st.recone_flip, 0u);
     EXPECT_GT(st.recone_flip, 0u);
@@ -244,10 +254,11 @@ TEST(MoveLists, EveryPathGivesTheTriangulationOfThePoints) {
 }
 
 TEST(MoveLists, SmallMovesWeighted) {
-  Triangulation t = build(random_cube(kPoints, 8), random_weights(kPoints, kMaxWeight, 1));
+  Context ctx;
+  Triangulation t = build(ctx, random_cube(kPoints, 8), random_weights(kPoints, kMaxWeight, 1));
   ASSERT_TRUE(t.is_weighted());
   std::uniform_real_distribution<double> u(-0.02, 0.02), w(0.0, kMaxWeight);
-  const MoveCounts counts = move_randomly(t, 14, 200, [&](VertexId v, std::mt19937_64& rng) {
+  const MoveCounts counts = move_randomly(t, ctx, 14, 200, [&](VertexId v, std::mt19937_64& rng) {
     return std::pair{Vec3(t.point(v) + Vec3{u(rng), u(rng), u(rng)}), double(w(rng))};
   });
   if (HasFatalFailure()) return;
@@ -258,9 +269,10 @@ TEST(MoveLists, SmallMovesWeighted) {
 TEST(MoveLists, WeightChangesOnly) {
   // The exuder's move: the point stays, the weight grows (from zero: the
   // triangulation becomes weighted on the first one).
-  Triangulation t = build(random_cube(kPoints, 9), {});
+  Context ctx;
+  Triangulation t = build(ctx, random_cube(kPoints, 9), {});
   std::uniform_real_distribution<double> w(0.0, 4 * kMaxWeight);
-  const MoveCounts counts = move_randomly(t, 15, 150, [&](VertexId v, std::mt19937_64& rng) {
+  const MoveCounts counts = move_randomly(t, ctx, 15, 150, [&](VertexId v, std::mt19937_64& rng) {
     return std::pair{Vec3(t.point(v)), double(w(rng))};
   });
   if (HasFatalFailure()) return;
@@ -270,35 +282,39 @@ TEST(MoveLists, WeightChangesOnly) {
 }
 
 TEST(MoveLists, LargeMovesWeighted) {
-  Triangulation t = build(random_cube(kPoints, 10), random_weights(kPoints, kMaxWeight, 2));
+  Context ctx;
+  Triangulation t = build(ctx, random_cube(kPoints, 10), random_weights(kPoints, kMaxWeight, 2));
   std::uniform_real_distribution<double> u(-0.3, 1.3), w(0.0, kMaxWeight);
-  const MoveCounts counts = move_randomly(t, 16, 150, [&](VertexId, std::mt19937_64& rng) {
+  const MoveCounts counts = move_randomly(t, ctx, 16, 150, [&](VertexId, std::mt19937_64& rng) {
     return std::pair{Vec3({u(rng), u(rng), u(rng)}), double(w(rng))};
   });
   if (HasFatalFailure()) return;
   EXPECT_GT(counts.changed_combinatorics, 140u);
 }
 
-// Moves v away and back: the same tetrahedra (as vertex sets) as before.
-void expect_move_back_restores(Triangulation& t, VertexId v, const Vec3& p, double w) {
+// Moves v away and back through ctx: the same tetrahedra (as vertex sets)
+// as before.
+void expect_move_back_restores(Triangulation& t, Context& ctx, VertexId v, const Vec3& p,
+                               double w) {
   const auto quads = quad_set(t);
   const size_t vertices = t.number_of_vertices();
   const Vec3 home = t.point(v);
   const double home_weight = t.weight(v);
   MoveCounts counts;
-  move_and_check(t, v, p, w, counts);
+  move_and_check(t, ctx, v, p, w, counts);
   if (::testing::Test::HasFatalFailure()) return;
   ASSERT_TRUE(t.is_active(v)) << "vertex " << v << " got hidden";
   ASSERT_EQ(t.number_of_vertices(), vertices) << "the move hid other vertices";
-  move_and_check(t, v, home, home_weight, counts);
+  move_and_check(t, ctx, v, home, home_weight, counts);
   if (::testing::Test::HasFatalFailure()) return;
   EXPECT_EQ(quad_set(t), quads) << "vertex " << v;
 }
 
 TEST(MoveLists, MovingBackRestoresTheTetrahedra) {
   for (bool weighted : {false, true}) {
+    Context ctx;
     Triangulation t =
-        build(random_cube(kPoints, 17),
+        build(ctx, random_cube(kPoints, 17),
               weighted ? random_weights(kPoints, kMaxWeight, 3) : std::vector<double>{});
     std::mt19937_64 rng(18);
     std::uniform_real_distribution<double> small(-0.02, 0.02), large(-0.3, 1.3), w(0.0, kMaxWeight);
@@ -306,7 +322,7 @@ TEST(MoveLists, MovingBackRestoresTheTetrahedra) {
       const VertexId v = random_active(t, rng, kPoints);
       const Vec3 p = k % 2 ? t.point(v) + Vec3{small(rng), small(rng), small(rng)}
                            : Vec3{large(rng), large(rng), large(rng)};
-      expect_move_back_restores(t, v, p, weighted ? w(rng) : 0.0);
+      expect_move_back_restores(t, ctx, v, p, weighted ? w(rng) : 0.0);
       if (HasFatalFailure()) return;
     }
   }

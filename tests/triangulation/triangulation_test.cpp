@@ -120,7 +120,8 @@ std::set<Tet> brute_force(const std::vector<Vec3>& p, const std::vector<double>&
 TEST(Triangulation, RandomCube) {
   const auto pts = random_cube(20000, 7);
   Triangulation t;
-  const auto ids = t.insert_bulk(pts);
+  Context ctx;
+  const auto ids = t.insert_bulk(ctx, pts);
   ASSERT_EQ(ids.size(), pts.size());
   std::set<VertexId> distinct(ids.begin(), ids.end());
   EXPECT_EQ(distinct.size(), pts.size());
@@ -132,13 +133,14 @@ TEST(Triangulation, RandomCube) {
   // About 6.5 tetrahedra per vertex in a random Delaunay triangulation.
   EXPECT_GT(t.number_of_finite_tets(), 6 * pts.size());
   EXPECT_LT(t.number_of_finite_tets(), 7 * pts.size());
-  EXPECT_EQ(t.locate_fallbacks(), 0u);
+  EXPECT_EQ(ctx.locate_fallbacks(), 0u);
 }
 
 TEST(Triangulation, PointsOnSphere) {
   const auto pts = random_sphere(5000, 3);
   Triangulation t;
-  t.insert_bulk(pts);
+  Context ctx;
+  t.insert_bulk(ctx, pts);
   EXPECT_EQ(t.number_of_vertices(), pts.size());
   const auto r = t.validate();
   EXPECT_TRUE(r.ok) << r.message;
@@ -147,8 +149,9 @@ TEST(Triangulation, PointsOnSphere) {
 TEST(Triangulation, IncrementalMatchesBulk) {
   const auto pts = random_cube(2000, 11);
   Triangulation a, b;
-  a.insert_bulk(pts, {}, 1, Triangulation::BulkIds::input);
-  for (const auto& p : pts) b.insert(p);
+  Context ca, cb;
+  a.insert_bulk(ca, pts, {}, 1, Triangulation::BulkIds::input);
+  for (const auto& p : pts) b.insert(cb, p);
   EXPECT_TRUE(b.validate().ok);
   // Same ids (input order) and a unique regular triangulation: same tetrahedra.
   EXPECT_EQ(tet_set(a), tet_set(b));
@@ -157,7 +160,8 @@ TEST(Triangulation, IncrementalMatchesBulk) {
 TEST(Triangulation, GridIsFullyDegenerateYetValid) {
   const auto pts = grid(8);
   Triangulation t;
-  t.insert_bulk(pts);
+  Context ctx;
+  t.insert_bulk(ctx, pts);
   EXPECT_EQ(t.number_of_vertices(), pts.size());
   const auto r = t.validate();
   EXPECT_TRUE(r.ok) << r.message;
@@ -171,8 +175,9 @@ TEST(Triangulation, GridSameResultForAnyInsertionOrder) {
   // same ids in another order gives the same tetrahedra.
   const auto pts = grid(5);
   Triangulation a, b;
-  a.insert_bulk(pts, {}, 1, Triangulation::BulkIds::input);
-  b.insert_bulk(pts, {}, 99, Triangulation::BulkIds::input);
+  Context ca, cb;
+  a.insert_bulk(ca, pts, {}, 1, Triangulation::BulkIds::input);
+  b.insert_bulk(cb, pts, {}, 99, Triangulation::BulkIds::input);
   EXPECT_EQ(tet_set(a), tet_set(b));
 }
 
@@ -186,7 +191,8 @@ TEST(Triangulation, CosphericalPoints) {
   ASSERT_GT(pts.size(), 50u);
   pts.push_back({0, 0, 0});
   Triangulation t;
-  t.insert_bulk(pts);
+  Context ctx;
+  t.insert_bulk(ctx, pts);
   EXPECT_EQ(t.number_of_vertices(), pts.size());
   const auto r = t.validate();
   EXPECT_TRUE(r.ok) << r.message;
@@ -198,7 +204,8 @@ TEST(Triangulation, DuplicatePoints) {
   const size_t n = pts.size();
   for (size_t i = 0; i < 100; ++i) pts.push_back(pts[i * 3]);
   Triangulation t;
-  const auto ids = t.insert_bulk(pts);
+  Context ctx;
+  const auto ids = t.insert_bulk(ctx, pts);
   EXPECT_EQ(t.number_of_vertices(), n);
   for (size_t i = 0; i < 100; ++i) {
     // One of the two copies is the vertex; the other maps to it.
@@ -207,7 +214,7 @@ TEST(Triangulation, DuplicatePoints) {
   }
   EXPECT_TRUE(t.validate().ok);
   // Incremental duplicates are reported with the existing vertex.
-  const InsertResult r = t.insert(pts[7]);
+  const InsertResult r = t.insert(ctx, pts[7]);
   EXPECT_EQ(r.status, InsertStatus::duplicate);
   EXPECT_EQ(r.vertex, ids[7]);
   EXPECT_EQ(t.number_of_vertices(), n);
@@ -221,7 +228,8 @@ TEST(Triangulation, WeightedMatchesBruteForceWithHiddenPoints) {
     std::vector<double> w(pts.size());
     for (auto& x : w) x = u(rng);
     Triangulation t;
-    const auto ids = t.insert_bulk(pts, w, 1, Triangulation::BulkIds::input);
+    Context ctx;
+    const auto ids = t.insert_bulk(ctx, pts, w, 1, Triangulation::BulkIds::input);
     const auto r = t.validate();
     ASSERT_TRUE(r.ok) << r.message;
     const auto bf = brute_force(pts, w);
@@ -246,8 +254,9 @@ TEST(Triangulation, WeightedMatchesBruteForceWithHiddenPoints) {
 TEST(Triangulation, HeavyPointHidesItsNeighbours) {
   const auto pts = random_cube(300, 9);
   Triangulation t;
-  t.insert_bulk(pts);
-  const InsertResult r = t.insert({0.5, 0.5, 0.5}, 0.1);
+  Context ctx;
+  t.insert_bulk(ctx, pts);
+  const InsertResult r = t.insert(ctx, {0.5, 0.5, 0.5}, 0.1);
   EXPECT_EQ(r.status, InsertStatus::inserted);
   EXPECT_GT(r.hidden_vertices, 0u);
   EXPECT_EQ(t.number_of_vertices(), pts.size() + 1 - r.hidden_vertices);
@@ -255,7 +264,7 @@ TEST(Triangulation, HeavyPointHidesItsNeighbours) {
   expect_globally_regular(t);
   // A light point near a heavy one is hidden and not stored.
   const size_t cap = t.vertex_capacity();
-  const InsertResult h = t.insert({0.5, 0.5, 0.501}, 0.0);
+  const InsertResult h = t.insert(ctx, {0.5, 0.5, 0.501}, 0.0);
   EXPECT_EQ(h.status, InsertStatus::hidden);
   EXPECT_EQ(h.vertex, kNoVertex);
   EXPECT_EQ(t.vertex_capacity(), cap);
@@ -271,7 +280,8 @@ TEST(Triangulation, PointsOutsideTheHullAndOnItsPlanes) {
       pts.push_back({double(i), double(j), -1.0});  // below
     }
   Triangulation t;
-  for (const auto& p : pts) t.insert(p);
+  Context ctx;
+  for (const auto& p : pts) t.insert(ctx, p);
   const auto r = t.validate();
   EXPECT_TRUE(r.ok) << r.message;
   expect_globally_regular(t);
@@ -288,7 +298,8 @@ TEST(Triangulation, RemoveEveryVertexInRandomOrder) {
       for (size_t i = 0; i < pts.size(); ++i) w.push_back(u(rng));
     }
     Triangulation t;
-    t.insert_bulk(pts, w);
+    Context ctx;
+    t.insert_bulk(ctx, pts, w);
     std::vector<VertexId> alive;
     for (VertexId v = 0; v < t.vertex_capacity(); ++v)
       if (t.is_active(v)) alive.push_back(v);
@@ -298,7 +309,7 @@ TEST(Triangulation, RemoveEveryVertexInRandomOrder) {
       const VertexId v = alive.back();
       alive.pop_back();
       try {
-        t.remove(v);
+        t.remove(ctx, v);
       } catch (const InputError&) {
         // Only allowed when the rest would be flat.
         std::vector<Vec3> rest;
@@ -322,7 +333,8 @@ TEST(Triangulation, RemoveEveryVertexInRandomOrder) {
         if (!w.empty()) rw.push_back(t.weight(u));
       }
       Triangulation fresh;
-      fresh.insert_bulk(rest, rw, 1, Triangulation::BulkIds::input);
+      Context fresh_ctx;
+      fresh.insert_bulk(fresh_ctx, rest, rw, 1, Triangulation::BulkIds::input);
       if (fresh.dimension() == 3) {
         ASSERT_EQ(geometric_tet_set(t), geometric_tet_set(fresh)) << "kind " << kind;
       }
@@ -340,9 +352,10 @@ TEST(Triangulation, RemoveHullVertexOverFlatLink) {
   pts.push_back({1.1, 0.9, -2.0});
   pts.push_back({1.0, 1.0, 5.0});  // apex
   Triangulation t;
-  const auto ids = t.insert_bulk(pts);
+  Context ctx;
+  const auto ids = t.insert_bulk(ctx, pts);
   ASSERT_TRUE(t.validate().ok);
-  t.remove(ids.back());
+  t.remove(ctx, ids.back());
   const auto r = t.validate();
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_EQ(t.number_of_vertices(), pts.size() - 1);
@@ -351,16 +364,18 @@ TEST(Triangulation, RemoveHullVertexOverFlatLink) {
 TEST(Triangulation, RemoveRefusesToFlatten) {
   std::vector<Vec3> pts = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.3, 0.3, 1}};
   Triangulation t;
-  const auto ids = t.insert_bulk(pts);
-  EXPECT_THROW(t.remove(ids[4]), InputError);
+  Context ctx;
+  const auto ids = t.insert_bulk(ctx, pts);
+  EXPECT_THROW(t.remove(ctx, ids[4]), InputError);
   EXPECT_TRUE(t.validate().ok);
-  EXPECT_THROW(t.remove(1234), InputError);
+  EXPECT_THROW(t.remove(ctx, 1234), InputError);
 }
 
 TEST(Triangulation, MovesKeepIdsAndRegularity) {
   auto pts = random_cube(300, 12);
   Triangulation t;
-  t.insert_bulk(pts, {}, 1, Triangulation::BulkIds::input);
+  Context ctx;
+  t.insert_bulk(ctx, pts, {}, 1, Triangulation::BulkIds::input);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-0.02, 0.02), big(0.0, 1.0);
   for (int k = 0; k < 200; ++k) {
@@ -369,7 +384,7 @@ TEST(Triangulation, MovesKeepIdsAndRegularity) {
     // Small moves (what smoothers do) and large jumps.
     Vec3 p =
         k % 4 == 0 ? Vec3{big(rng), big(rng), big(rng)} : t.point(v) + Vec3{u(rng), u(rng), u(rng)};
-    const InsertStatus s = t.move(v, p);
+    const InsertStatus s = t.move(ctx, v, p);
     ASSERT_EQ(s, InsertStatus::inserted);
     ASSERT_TRUE(t.is_active(v));
     EXPECT_EQ(t.point(v), p);
@@ -378,10 +393,11 @@ TEST(Triangulation, MovesKeepIdsAndRegularity) {
   const auto r = t.validate();
   ASSERT_TRUE(r.ok) << r.message;
   Triangulation fresh;
-  fresh.insert_bulk(pts, {}, 1, Triangulation::BulkIds::input);
+  Context fresh_ctx;
+  fresh.insert_bulk(fresh_ctx, pts, {}, 1, Triangulation::BulkIds::input);
   EXPECT_EQ(tet_set(t), tet_set(fresh));
   // Weight changes: the exuder's move.
-  for (VertexId v = 0; v < 50; ++v) t.move(v, t.point(v), 1e-4 * double(v % 5));
+  for (VertexId v = 0; v < 50; ++v) t.move(ctx, v, t.point(v), 1e-4 * double(v % 5));
   EXPECT_TRUE(t.validate().ok);
   expect_globally_regular(t);
 }
@@ -402,10 +418,11 @@ std::vector<Tet> slots_of(const Triangulation& t) {
 TEST(Triangulation, RefusedHidingMovesChangeNothing) {
   const auto pts = random_cube(200, 31);
   Triangulation base;
-  base.insert_bulk(pts, {}, 1, Triangulation::BulkIds::input);
+  Context base_ctx;
+  base.insert_bulk(base_ctx, pts, {}, 1, Triangulation::BulkIds::input);
   auto interior = [&](VertexId x) {
     std::vector<TetId> star;
-    base.incident_tets(x, star);
+    base.incident_tets(base_ctx, x, star);
     return std::none_of(star.begin(), star.end(), [&](TetId c) { return base.is_infinite(c); });
   };
   // Two neighbours inside the hull; the heavy one's weight is 0.3 times its
@@ -414,7 +431,7 @@ TEST(Triangulation, RefusedHidingMovesChangeNothing) {
   for (VertexId x = 0; x < 200 && u == kNoVertex; ++x) {
     if (!interior(x)) continue;
     std::vector<TetId> star;
-    base.incident_tets(x, star);
+    base.incident_tets(base_ctx, x, star);
     for (TetId c : star)
       for (int i = 0; i < 4 && u == kNoVertex; ++i)
         if (base.vertex(c, i) != x && interior(base.vertex(c, i))) v = x, u = base.vertex(c, i);
@@ -422,7 +439,7 @@ TEST(Triangulation, RefusedHidingMovesChangeNothing) {
   ASSERT_NE(u, kNoVertex);
   auto shortest2 = [&](VertexId x) {
     std::vector<TetId> star;
-    base.incident_tets(x, star);
+    base.incident_tets(base_ctx, x, star);
     double best = INFINITY;
     for (TetId c : star)
       for (int i = 0; i < 4; ++i)
@@ -434,31 +451,32 @@ TEST(Triangulation, RefusedHidingMovesChangeNothing) {
   for (const bool heavy_v : {false, true}) {
     SCOPED_TRACE(heavy_v ? "v hides u" : "u hides v");
     Triangulation t = base;
+    Context ctx;  // t's own
     const VertexId heavy = heavy_v ? v : u;
-    ASSERT_EQ(
-        t.move(heavy, t.point(heavy), 0.3 * shortest2(heavy), Triangulation::MoveHiding::refuse),
-        InsertStatus::inserted);
+    ASSERT_EQ(t.move(ctx, heavy, t.point(heavy), 0.3 * shortest2(heavy),
+                     Triangulation::MoveHiding::refuse),
+              InsertStatus::inserted);
     ASSERT_TRUE(t.is_active(u) && t.is_active(v));
     const Vec3 p = t.point(u) + 1e-3 * (t.point(v) - t.point(u));
     const double w = t.weight(v);
     const auto slots = slots_of(t);
     const size_t n = t.number_of_vertices(), tets = t.number_of_tets();
-    ASSERT_EQ(t.move(v, p, w, Triangulation::MoveHiding::refuse), InsertStatus::rejected);
+    ASSERT_EQ(t.move(ctx, v, p, w, Triangulation::MoveHiding::refuse), InsertStatus::rejected);
     EXPECT_EQ(slots_of(t), slots);
     EXPECT_EQ(t.number_of_vertices(), n);
     EXPECT_EQ(t.number_of_tets(), tets);
     EXPECT_TRUE(t.is_active(u) && t.is_active(v));
     EXPECT_EQ(t.point(v), base.point(v));
     EXPECT_EQ(t.weight(v), w);
-    EXPECT_TRUE(t.last_created_tets().empty() && t.last_removed_tets().empty());
+    EXPECT_TRUE(ctx.created().empty() && ctx.removed().empty());
     const auto r = t.validate();
     ASSERT_TRUE(r.ok) << r.message;
     expect_globally_regular(t);
-    EXPECT_THROW(t.undo_move(), InternalError);  // nothing to undo
+    EXPECT_THROW(t.undo_move(ctx), InternalError);  // nothing to undo
     // The triangulation goes on working: an ordinary move, and its undo.
     const Vec3 q = t.point(v) + 0.01 * (t.point(v) - t.point(u));
-    ASSERT_EQ(t.move(v, q, w, Triangulation::MoveHiding::refuse), InsertStatus::inserted);
-    t.undo_move();
+    ASSERT_EQ(t.move(ctx, v, q, w, Triangulation::MoveHiding::refuse), InsertStatus::inserted);
+    t.undo_move(ctx);
     EXPECT_TRUE(t.validate().ok);
     EXPECT_EQ(tet_set(t), [&] {
       std::set<Tet> s;
@@ -471,7 +489,7 @@ TEST(Triangulation, RefusedHidingMovesChangeNothing) {
       return s;
     }());
     // Allowed, the same move hides a vertex.
-    const InsertStatus allowed = t.move(v, p, w);
+    const InsertStatus allowed = t.move(ctx, v, p, w);
     if (heavy_v) {
       EXPECT_EQ(allowed, InsertStatus::inserted);
       EXPECT_FALSE(t.is_active(u));
@@ -486,10 +504,11 @@ TEST(Triangulation, RefusedHidingMovesChangeNothing) {
 TEST(Triangulation, AdjacencyQueries) {
   const auto pts = random_cube(400, 21);
   Triangulation t;
-  t.insert_bulk(pts);
+  Context ctx;
+  t.insert_bulk(ctx, pts);
   for (VertexId v = 0; v < 400; v += 37) {
     std::vector<TetId> inc;
-    t.incident_tets(v, inc);
+    t.incident_tets(ctx, v, inc);
     std::set<TetId> brute;
     t.for_each_tet([&](TetId c) {
       if (t.index_of(c, v) >= 0) brute.insert(c);
@@ -497,11 +516,11 @@ TEST(Triangulation, AdjacencyQueries) {
     EXPECT_EQ(std::set<TetId>(inc.begin(), inc.end()), brute);
     EXPECT_EQ(inc.size(), brute.size());
     std::vector<VertexId> adj;
-    t.adjacent_vertices(v, adj);
+    t.adjacent_vertices(ctx, v, adj);
     for (VertexId u : adj) {
       TetId c;
       int i, j;
-      ASSERT_TRUE(t.find_edge(v, u, c, i, j));
+      ASSERT_TRUE(t.find_edge(ctx, v, u, c, i, j));
       std::vector<TetId> ring;
       t.tets_around_edge(c, i, j, ring);
       size_t count = 0;
@@ -527,7 +546,7 @@ TEST(Triangulation, AdjacencyQueries) {
       const VertexId a = t.vertex(c, kFacet[f][0]), b = t.vertex(c, kFacet[f][1]),
                      d = t.vertex(c, kFacet[f][2]);
       if (a == kGhost || b == kGhost || d == kGhost) continue;
-      ASSERT_TRUE(t.find_facet(a, b, d, c2, f2));
+      ASSERT_TRUE(t.find_facet(ctx, a, b, d, c2, f2));
       EXPECT_TRUE((c2 == c && f2 == f) || (c2 == n && f2 == g));
     }
   });
@@ -538,7 +557,8 @@ TEST(Triangulation, Duals) {
   std::vector<double> w(pts.size());
   for (size_t i = 0; i < w.size(); ++i) w[i] = 1e-3 * double(i % 7);
   Triangulation t;
-  t.insert_bulk(pts, w);
+  Context ctx;
+  t.insert_bulk(ctx, pts, w);
   size_t rays = 0;
   t.for_each_finite_tet([&](TetId c) {
     const Vec3 z = t.dual(c);
@@ -568,12 +588,13 @@ TEST(Triangulation, Duals) {
 TEST(Triangulation, CavityFilterSeesTheConflictZoneAndMayRefuse) {
   const auto pts = random_cube(500, 41);
   Triangulation t;
-  t.insert_bulk(pts);
+  Context ctx;
+  t.insert_bulk(ctx, pts);
   const auto before = tet_set(t);
   const size_t cap = t.vertex_capacity();
   const Vec3 p{0.5, 0.5, 0.5};
   std::vector<TetId> seen;
-  const InsertResult r = t.insert(p, 0.0, kNoTet, [&](std::span<const TetId> cavity) {
+  const InsertResult r = t.insert(ctx, p, 0.0, kNoTet, [&](std::span<const TetId> cavity) {
     seen.assign(cavity.begin(), cavity.end());
     return false;
   });
@@ -588,40 +609,43 @@ TEST(Triangulation, CavityFilterSeesTheConflictZoneAndMayRefuse) {
   });
   EXPECT_EQ(std::set<TetId>(seen.begin(), seen.end()), brute);
   // Accepting inserts as usual, deleting that zone.
-  const InsertResult ok = t.insert(p, 0.0, kNoTet, [](std::span<const TetId>) { return true; });
+  const InsertResult ok =
+      t.insert(ctx, p, 0.0, kNoTet, [](std::span<const TetId>) { return true; });
   EXPECT_EQ(ok.status, InsertStatus::inserted);
-  EXPECT_EQ(std::set<TetId>(t.last_removed_tets().begin(), t.last_removed_tets().end()), brute);
+  EXPECT_EQ(std::set<TetId>(ctx.removed().begin(), ctx.removed().end()), brute);
   EXPECT_TRUE(t.validate().ok);
 }
 
 TEST(Triangulation, BadInput) {
   Triangulation t;
+  Context ctx;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(t.insert({nan, 0, 0}), InputError);
-  EXPECT_THROW(t.insert({0, inf, 0}), InputError);
-  EXPECT_THROW(t.insert({0, 0, 0}, nan), InputError);
-  EXPECT_THROW(t.insert({1e300, 0, 0}), InputError);
-  EXPECT_THROW(t.insert({1e-300, 0, 0}), InputError);
+  EXPECT_THROW(t.insert(ctx, {nan, 0, 0}), InputError);
+  EXPECT_THROW(t.insert(ctx, {0, inf, 0}), InputError);
+  EXPECT_THROW(t.insert(ctx, {0, 0, 0}, nan), InputError);
+  EXPECT_THROW(t.insert(ctx, {1e300, 0, 0}), InputError);
+  EXPECT_THROW(t.insert(ctx, {1e-300, 0, 0}), InputError);
   std::vector<Vec3> pts = {{0, 0, 0}, {1, 0, 0}, {nan, 0, 0}};
-  EXPECT_THROW(t.insert_bulk(pts), InputError);
+  EXPECT_THROW(t.insert_bulk(ctx, pts), InputError);
   EXPECT_EQ(t.vertex_capacity(), 0u);  // nothing inserted
   std::vector<double> two = {0, 0};
   std::vector<Vec3> three = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  EXPECT_THROW(t.insert_bulk(three, two), InputError);
+  EXPECT_THROW(t.insert_bulk(ctx, three, two), InputError);
 }
 
 TEST(Triangulation, CoplanarInputStaysPending) {
   std::vector<Vec3> pts;
   for (int i = 0; i < 100; ++i) pts.push_back({double(i % 10), double(i / 10), 0.0});
   Triangulation t;
-  const auto ids = t.insert_bulk(pts);
+  Context ctx;
+  const auto ids = t.insert_bulk(ctx, pts);
   EXPECT_EQ(t.dimension(), -1);
   EXPECT_EQ(t.number_of_vertices(), 0u);
   for (size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(t.state(ids[i]), VertexState::pending);
-  EXPECT_THROW(t.locate({0, 0, 0}), InputError);
+  EXPECT_THROW(t.locate(ctx, {0, 0, 0}), InputError);
   // One point off the plane makes it 3D, and every pending point is placed.
-  const InsertResult r = t.insert({3, 3, 1});
+  const InsertResult r = t.insert(ctx, {3, 3, 1});
   EXPECT_EQ(r.status, InsertStatus::inserted);
   EXPECT_EQ(t.dimension(), 3);
   EXPECT_EQ(t.number_of_vertices(), 101u);
@@ -631,8 +655,9 @@ TEST(Triangulation, CoplanarInputStaysPending) {
 TEST(Triangulation, Deterministic) {
   const auto pts = random_sphere(3000, 17);
   Triangulation a, b;
-  a.insert_bulk(pts, {}, 5);
-  b.insert_bulk(pts, {}, 5);
+  Context ca, cb;
+  a.insert_bulk(ca, pts, {}, 5);
+  b.insert_bulk(cb, pts, {}, 5);
   ASSERT_EQ(a.tet_capacity(), b.tet_capacity());
   for (TetId c = 0; c < a.tet_capacity(); ++c)
     for (int i = 0; i < 4; ++i) {
@@ -645,7 +670,8 @@ TEST(Triangulation, ValidatorCatchesCorruption) {
   // The checker must be able to fail.
   const auto pts = random_cube(200, 31);
   Triangulation t;
-  t.insert_bulk(pts);
+  Context ctx;
+  t.insert_bulk(ctx, pts);
   ASSERT_TRUE(t.validate().ok);
   TetId finite = 0;
   while (t.is_infinite(finite)) ++finite;
@@ -669,9 +695,10 @@ TEST(Triangulation, ValidatorCatchesCorruption) {
   }
   {
     Triangulation bad = t;  // a point moved slightly: locally non-regular only
+    Context bad_ctx;
     const VertexId v = bad.vertex(finite, 0);
     std::vector<TetId> star;
-    bad.incident_tets(v, star);
+    bad.incident_tets(bad_ctx, v, star);
     // Move v towards the circumcentre of a tetrahedron not incident to it.
     TetId far = finite;
     for (TetId c : star)
