@@ -1,8 +1,9 @@
 // Tests of triangulation::Context: operations through several contexts in
 // turn give the triangulation one context gives, each context's lists
-// describe its own last operation (insert, remove, move, undo), a fresh
-// context walks as the default one does (byte-identical arrays), and a
-// journal undoes only the triangulation's last change.
+// describe its own last operation (insert, remove, move, undo), the same
+// calls through fresh contexts give byte-identical arrays (and through a
+// context after reset(), on a cleared triangulation), and a journal undoes
+// only the triangulation's last change.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -84,8 +85,8 @@ TEST(Context, TwoContextsInTurnGiveTheTriangulationOfOne) {
   const auto pts = random_cube(2000, 3);
   const std::vector<Vec3> first(pts.begin(), pts.begin() + 1000);
   Triangulation one, two;
-  Context a, b;
-  one.insert_bulk(first);  // the default context
+  Context solo, a, b;  // solo for one, a and b in turn for two
+  one.insert_bulk(solo, first);
   two.insert_bulk(a, first);
   ASSERT_EQ(quad_set(one), quad_set(two));
   for (size_t i = 1000; i < pts.size(); ++i) {
@@ -101,7 +102,7 @@ TEST(Context, TwoContextsInTurnGiveTheTriangulationOfOne) {
     const auto before = snapshot(two);
     const InsertResult r = two.insert(ctx, pts[i]);
     ASSERT_EQ(r.status, InsertStatus::inserted);
-    ASSERT_EQ(one.insert(pts[i]).vertex, r.vertex);
+    ASSERT_EQ(one.insert(solo, pts[i]).vertex, r.vertex);
     // This context's lists: the cavity, and the new vertex's star.
     ASSERT_EQ(as_set(ctx.removed()), conflict) << "point " << i;
     ASSERT_EQ(as_set(ctx.created()), star_of(two, r.vertex)) << "point " << i;
@@ -119,21 +120,21 @@ TEST(Context, TwoContextsInTurnGiveTheTriangulationOfOne) {
   EXPECT_EQ(a.locate_fallbacks() + b.locate_fallbacks(), 0u);
 }
 
-TEST(Context, AFreshContextWalksAsTheDefaultOne) {
-  // Same calls, one through the default context of a new triangulation and
-  // one through a new context: the same arrays, slot for slot.
+TEST(Context, FreshContextsWalkAlike) {
+  // Same calls on two new triangulations, each through a new context of its
+  // own: the same arrays, slot for slot.
   const auto pts = random_cube(3000, 4);
   Triangulation a, b;
-  Context ctx;
-  a.insert_bulk(std::span<const Vec3>(pts).first(2000));
-  b.insert_bulk(ctx, std::span<const Vec3>(pts).first(2000));
+  Context ca, cb;
+  a.insert_bulk(ca, std::span<const Vec3>(pts).first(2000));
+  b.insert_bulk(cb, std::span<const Vec3>(pts).first(2000));
   for (size_t i = 2000; i < pts.size(); ++i) {
-    a.insert(pts[i]);
-    b.insert(ctx, pts[i]);
+    a.insert(ca, pts[i]);
+    b.insert(cb, pts[i]);
   }
   for (VertexId v = 10; v < 200; v += 7) {
-    a.remove(v);
-    b.remove(ctx, v);
+    a.remove(ca, v);
+    b.remove(cb, v);
   }
   ASSERT_EQ(a.tet_capacity(), b.tet_capacity());
   for (TetId c = 0; c < a.tet_capacity(); ++c)
@@ -141,23 +142,31 @@ TEST(Context, AFreshContextWalksAsTheDefaultOne) {
       ASSERT_EQ(a.vertex(c, i), b.vertex(c, i));
       ASSERT_EQ(a.neighbor_slot(c, i), b.neighbor_slot(c, i));
     }
-  EXPECT_EQ(a.locate({0.5, 0.5, 0.5}), b.locate(ctx, {0.5, 0.5, 0.5}));
-  // reset() makes a used context walk as a new one again: after clear()
-  // (which resets the default context) the same calls give the same arrays.
+  EXPECT_EQ(a.locate(ca, {0.5, 0.5, 0.5}), b.locate(cb, {0.5, 0.5, 0.5}));
+  // reset() makes a used context walk as a new one again: after clear() the
+  // same calls through ca, reset, and through a new context give the same
+  // arrays, and those of a new triangulation.
   a.clear();
   b.clear();
-  ctx.reset();
-  a.insert_bulk(pts);
-  b.insert_bulk(ctx, pts);
+  ca.reset();
+  Context fresh;
+  a.insert_bulk(ca, pts);
+  b.insert_bulk(fresh, pts);
   ASSERT_EQ(snapshot(a), snapshot(b));
+  Triangulation c;
+  Context cc;
+  c.insert_bulk(cc, pts);
+  ASSERT_EQ(snapshot(a), snapshot(c));
 }
 
 TEST(Context, RemoveListsTheStarAndWhatFillsTheHole) {
   const auto pts = random_cube(500, 5);
   Triangulation t;
-  Context ctx;
-  t.insert_bulk(ctx, pts);
-  const auto default_removed = as_set(t.last_removed_tets());
+  Context ctx, other;
+  t.insert_bulk(ctx, std::span<const Vec3>(pts).first(499));
+  ASSERT_EQ(t.insert(other, pts[499]).status, InsertStatus::inserted);
+  const auto other_removed = as_set(other.removed()), other_created = as_set(other.created());
+  ASSERT_FALSE(other_removed.empty());
   for (VertexId v = 3; v < 500; v += 41) {
     const auto star = star_of(t, v);
     const auto before = snapshot(t);
@@ -167,15 +176,16 @@ TEST(Context, RemoveListsTheStarAndWhatFillsTheHole) {
     if (HasFatalFailure()) return;
     ASSERT_TRUE(t.validate().ok);
   }
-  // The default context saw none of it.
-  EXPECT_EQ(as_set(t.last_removed_tets()), default_removed);
+  // The other context's lists are still those of its insertion.
+  EXPECT_EQ(as_set(other.removed()), other_removed);
+  EXPECT_EQ(as_set(other.created()), other_created);
 }
 
 TEST(Context, MoveAndUndoListsAndJournalBelongToTheContext) {
   const auto pts = random_cube(300, 6);
   Triangulation t;
-  t.insert_bulk(pts, {}, 1, Triangulation::BulkIds::input);
-  Context a, b;
+  Context builder, a, b;
+  t.insert_bulk(builder, pts, {}, 1, Triangulation::BulkIds::input);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-0.05, 0.05);
   for (int k = 0; k < 120; ++k) {
@@ -220,14 +230,16 @@ TEST(Context, MoveAndUndoListsAndJournalBelongToTheContext) {
   EXPECT_EQ(a.move_stats().in_place + a.move_stats().recone + a.move_stats().general +
                 b.move_stats().in_place + b.move_stats().recone + b.move_stats().general,
             120u);
-  EXPECT_EQ(t.move_stats().in_place + t.move_stats().recone + t.move_stats().general, 0u);
+  EXPECT_EQ(
+      builder.move_stats().in_place + builder.move_stats().recone + builder.move_stats().general,
+      0u);
 }
 
 TEST(Context, AJournalUndoesOnlyTheLastChangeOfItsTriangulation) {
   const auto pts = random_cube(200, 8);
   Triangulation t;
-  t.insert_bulk(pts);
-  Context ctx;
+  Context ctx, other;
+  t.insert_bulk(other, pts);
   const VertexId v = 17;
   const Vec3 p = t.point(v) + Vec3{0.01, 0, 0};
   {
@@ -255,36 +267,37 @@ TEST(Context, AJournalUndoesOnlyTheLastChangeOfItsTriangulation) {
     t.clear();
     EXPECT_THROW(t.undo_move(ctx), InternalError);
   }
-  // The default context's move, then any change through another context:
-  // the move is no longer the last change, and cannot be undone.
-  t.insert_bulk(pts);
-  ASSERT_EQ(t.move(v, t.point(v) + Vec3{0.01, 0, 0}), InsertStatus::inserted);
+  // One context's move, then any change through another context: the move
+  // is no longer the last change, and cannot be undone.
+  t.insert_bulk(other, pts);
+  ASSERT_EQ(t.move(other, v, t.point(v) + Vec3{0.01, 0, 0}), InsertStatus::inserted);
   ASSERT_EQ(t.insert(ctx, {0.5, 0.5, 2.0}).status, InsertStatus::inserted);
-  EXPECT_THROW(t.undo_move(), InternalError);
-  EXPECT_THROW(t.point_before_move(), InternalError);
+  EXPECT_THROW(t.undo_move(other), InternalError);
+  EXPECT_THROW(t.point_before_move(other), InternalError);
   // Queries change nothing.
-  ASSERT_EQ(t.move(v, t.point(v) - Vec3{0.01, 0, 0}), InsertStatus::inserted);
+  ASSERT_EQ(t.move(other, v, t.point(v) - Vec3{0.01, 0, 0}), InsertStatus::inserted);
   std::vector<TetId> star;
   t.incident_tets(ctx, v, star);
   t.locate(ctx, {0.5, 0.5, 0.5});
-  EXPECT_NO_THROW(t.undo_move());
+  EXPECT_NO_THROW(t.undo_move(other));
   EXPECT_TRUE(t.validate().ok);
 }
 
 TEST(Context, QueriesThroughAContext) {
   const auto pts = random_cube(600, 9);
   Triangulation t;
-  t.insert_bulk(pts);
+  Context builder;  // the context that built t
+  t.insert_bulk(builder, pts);
   Context ctx;  // its marks are grown on first use
   for (VertexId v = 0; v < 600; v += 53) {
     std::vector<TetId> mine, theirs;
     t.incident_tets(ctx, v, mine);
-    t.incident_tets(v, theirs);
+    t.incident_tets(builder, v, theirs);
     EXPECT_EQ(as_set(mine), star_of(t, v));
     EXPECT_EQ(as_set(mine), as_set(theirs));
     std::vector<VertexId> adj_mine, adj_theirs;
     t.adjacent_vertices(ctx, v, adj_mine);
-    t.adjacent_vertices(v, adj_theirs);
+    t.adjacent_vertices(builder, v, adj_theirs);
     EXPECT_EQ(adj_mine, adj_theirs);
     for (VertexId u : adj_mine) {
       if (u == kGhost) continue;
@@ -330,9 +343,9 @@ TEST(Context, AContextServesAGrowingTriangulationAndSurvivesAMove) {
   // through another context, and this one's marks follow on use.
   const auto pts = random_cube(4000, 11);
   Triangulation t;
-  Context early;
+  Context early, other;
   t.insert_bulk(early, std::span<const Vec3>(pts).first(10));
-  t.insert_bulk(std::span<const Vec3>(pts).subspan(10, 3000));
+  t.insert_bulk(other, std::span<const Vec3>(pts).subspan(10, 3000));
   for (size_t i = 3010; i < 3500; ++i)
     ASSERT_EQ(t.insert(early, pts[i]).status, InsertStatus::inserted);
   Context moved_to = std::move(early);
