@@ -27,8 +27,9 @@ int demo(size_t n, uint64_t seed) {
   const double scale = 1.0 / double(std::mt19937_64::max());
   for (auto& p : pts) p = {double(rng()) * scale, double(rng()) * scale, double(rng()) * scale};
   Triangulation tri;
+  tessa::triangulation::Context ctx;
   const auto t0 = std::chrono::steady_clock::now();
-  tri.insert_bulk(pts);
+  tri.insert_bulk(ctx, pts);
   const auto t1 = std::chrono::steady_clock::now();
   const auto report = tri.validate();
   const auto t2 = std::chrono::steady_clock::now();

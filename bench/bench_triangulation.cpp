@@ -35,11 +35,12 @@ int main(int argc, char** argv) {
 
   try {
     Triangulation t;
+    tessa::triangulation::Context ctx;
     r.rss_before = tessa_bench::current_rss_bytes();  // the points are resident now
     const double cpu0 = tessa_bench::process_cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     // The returned ids are part of the result: kept alive until the peak is read.
-    const std::vector<tessa::triangulation::VertexId> ids = t.insert_bulk(points);
+    const std::vector<tessa::triangulation::VertexId> ids = t.insert_bulk(ctx, points);
     r.seconds = tessa_bench::seconds_since(t0);
     r.cpu_seconds = tessa_bench::process_cpu_seconds() - cpu0;
     r.peak_rss = tessa_bench::peak_rss_bytes();
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
     r.finite_tets = t.number_of_finite_tets();
 
     std::string extra = "hidden=" + std::to_string(t.number_of_hidden()) +
-                        " locate_fallbacks=" + std::to_string(t.locate_fallbacks()) +
+                        " locate_fallbacks=" + std::to_string(ctx.locate_fallbacks()) +
                         " memory_bytes=" + std::to_string(t.memory_bytes());
     bool valid = true;
     if (options.validate) {

@@ -99,11 +99,12 @@ TEST(Mover, RefusedMoveRestoresTheComplex) {
   // Every vertex is pushed halfway to a neighbour and asked to beat 180
   // degrees: each move is refused and undone.
   std::vector<triangulation::VertexId> around;
+  triangulation::Context query;  // the test's queries, apart from the Mover's context
   size_t tried = 0;
   for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity(); v += 7) {
     if (!m.tri().is_active(v) || !m.movable(v)) continue;
     around.clear();
-    m.tri().adjacent_vertices(v, around);
+    m.tri().adjacent_vertices(query, v, around);
     triangulation::VertexId u = around[0] == triangulation::kGhost ? around[1] : around[0];
     const Vec3 p = 0.6 * m.tri().point(v) + 0.4 * m.tri().point(u);
     EXPECT_FALSE(m.try_move(v, p, 0, 180));
@@ -129,11 +130,12 @@ TEST(Mover, MoveThatWouldHideAVertexIsRefused) {
   mesher::MeshComplex& r = *ref->complex;
   Mover m(r);
   std::vector<triangulation::VertexId> around;
+  triangulation::Context query;  // the test's queries, apart from the Mover's context
   size_t refused = 0;
   for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity() && refused < 5; ++v) {
     if (!m.tri().is_active(v) || m.complex().vertex_dimension(v) != 3) continue;
     around.clear();
-    m.tri().adjacent_vertices(v, around);
+    m.tri().adjacent_vertices(query, v, around);
     triangulation::VertexId u = triangulation::kNoVertex;
     for (auto x : around)
       if (x != triangulation::kGhost && m.complex().vertex_dimension(x) == 3) u = x;
@@ -164,12 +166,13 @@ TEST(Mover, VolumeExchangeCap) {
   Mover m(*ref->complex);
   size_t junction_tried = 0, junction_kept_uncapped = 0, inner_kept = 0;
   std::vector<triangulation::VertexId> around;
+  triangulation::Context query;  // the test's queries, apart from the Mover's context
   for (triangulation::VertexId v = 0; v < m.tri().vertex_capacity(); ++v) {
     if (!m.tri().is_active(v) || !m.on_surface(v) || m.on_one_patch(v)) continue;
     const auto n = m.normal(v);
     if (!n) continue;
     around.clear();
-    m.tri().adjacent_vertices(v, around);
+    m.tri().adjacent_vertices(query, v, around);
     triangulation::VertexId u = around[0] == triangulation::kGhost ? around[1] : around[0];
     Vec3 d = m.tri().point(u) - m.tri().point(v);
     d = d - dot(d, *n) * *n;

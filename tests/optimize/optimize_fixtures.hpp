@@ -328,8 +328,9 @@ inline Quad sorted_quad(Quad q) {
 // triangulation of its weighted vertices.
 inline void expect_regular(const Mesh& m) {
   triangulation::Triangulation t;
-  const auto ids =
-      t.insert_bulk(m.vertices, m.vertex_weight, 1, triangulation::Triangulation::BulkIds::input);
+  triangulation::Context ctx;
+  const auto ids = t.insert_bulk(ctx, m.vertices, m.vertex_weight, 1,
+                                 triangulation::Triangulation::BulkIds::input);
   for (size_t i = 0; i < ids.size(); ++i) ASSERT_EQ(ids[i], i) << "vertex " << i << " is hidden";
   std::set<Quad> tets;
   t.for_each_finite_tet([&](triangulation::TetId c) {
