@@ -83,32 +83,9 @@ Triangulation::~Triangulation() = default;
 Triangulation::Triangulation(Triangulation&&) noexcept = default;
 Triangulation& Triangulation::operator=(Triangulation&&) noexcept = default;
 
-// A copy has its own default context, which starts its walks where the
-// original's would (and so makes the same choices).
-Triangulation::Triangulation(const Triangulation& o)
-    : points_(o.points_),
-      weights_(o.weights_),
-      vertex_tet_(o.vertex_tet_),
-      vstate_(o.vstate_),
-      records_(o.records_),
-      free_tets_(o.free_tets_),
-      n_slots_(o.n_slots_),
-      pending_(o.pending_),
-      dimension_(o.dimension_),
-      weighted_(o.weighted_),
-      n_candidates_(o.n_candidates_),
-      n_active_vertices_(o.n_active_vertices_),
-      n_hidden_(o.n_hidden_),
-      n_tets_(o.n_tets_),
-      n_infinite_tets_(o.n_infinite_tets_) {
-  if (const State* from = o.default_ctx_.state_.get()) {
-    State& S = *default_ctx_.state_;
-    S.mark = from->mark;
-    S.start = from->start;
-    S.rng = from->rng;
-    S.locate_fallbacks = from->locate_fallbacks;
-  }
-}
+// The arrays and counts; the generation is a new one (Generation's copy),
+// so no context's journal applies to the copy.
+Triangulation::Triangulation(const Triangulation&) = default;
 
 Triangulation& Triangulation::operator=(const Triangulation& o) {
   if (this != &o) *this = Triangulation(o);
@@ -117,16 +94,15 @@ Triangulation& Triangulation::operator=(const Triangulation& o) {
 
 void Triangulation::clear() {
   generation_.renew();  // no journal of any context applies any more
-  default_ctx_.reset();
   // Keeps the buffers' capacity: the removal code clears a small triangulation
   // per call.
   points_.clear();
   weights_.clear();
   vertex_tet_.clear();
   vstate_.clear();
-  // records_ and the marks keep their size too: slots from 0 up are handed
-  // out again by new_tet, whose callers write every word (growing them anew
-  // filled a 1024-slot chunk per removal).
+  // records_ keeps its size too, as do the contexts' marks: slots from 0 up
+  // are handed out again by new_tet, whose callers write every word (growing
+  // them anew filled a 1024-slot chunk per removal).
   free_tets_.clear();
   n_slots_ = 0;
   pending_.clear();
@@ -136,20 +112,23 @@ void Triangulation::clear() {
   n_active_vertices_ = n_hidden_ = n_tets_ = n_infinite_tets_ = 0;
 }
 
-void Triangulation::reserve(size_t n) {
-  reserve(state_of(default_ctx_), n);
+// About 6.5 tetrahedra per vertex for random points; reserved pages that are
+// never touched cost no memory.
+static size_t tets_for(size_t n_vertices) {
+  return n_vertices * 7 + 64;
 }
 
-void Triangulation::reserve(State& S, size_t n) {
+void Triangulation::reserve(size_t n) {
   points_.reserve(n);
   if (weighted_) weights_.reserve(n);
   vertex_tet_.reserve(n);
   vstate_.reserve(n);
-  // About 6.5 tetrahedra per vertex for random points; reserved pages that are
-  // never touched cost no memory.
-  const size_t nt = n * 7 + 64;
-  records_.reserve(nt);
-  S.mark.reserve(nt);
+  records_.reserve(tets_for(n));
+}
+
+void Triangulation::reserve(State& S, size_t n) {
+  reserve(n);
+  S.mark.reserve(tets_for(n));
 }
 
 // Slots below n_slots_ are live or on the free list; beyond it the arrays are
@@ -158,9 +137,7 @@ void Triangulation::reserve(State& S, size_t n) {
 size_t Triangulation::memory_bytes() const {
   return points_.capacity() * sizeof(Vec3) + weights_.capacity() * sizeof(double) +
          vertex_tet_.capacity() * sizeof(TetId) + vstate_.capacity() +
-         records_.capacity() * sizeof(TetRecord) +
-         (default_ctx_.state_ ? default_ctx_.state_->mark.capacity() : 0) +
-         free_tets_.capacity() * sizeof(TetId);
+         records_.capacity() * sizeof(TetRecord) + free_tets_.capacity() * sizeof(TetId);
 }
 
 int Triangulation::index_of(TetId t, VertexId v) const {

@@ -137,8 +137,8 @@ struct MoveStats {
 // triangulation itself. Every operation that changes a triangulation
 // (insert, insert_bulk, remove, move, undo_move) and every query that marks
 // tetrahedra while it searches (locate, incident_tets, adjacent_vertices,
-// find_edge, find_facet) has an overload taking a Context, and writes there
-// everything it writes besides the shared triangulation:
+// find_edge, find_facet) takes a Context, and writes there everything it
+// writes besides the shared triangulation:
 // - its scratch buffers, and one visit-mark byte per tetrahedron slot (0
 //   between operations; grown to the triangulation's capacity on use);
 // - the lists of its last operation: removed(), created(), undo_origins();
@@ -150,7 +150,8 @@ struct MoveStats {
 // - its counters: move_stats(), locate_fallbacks().
 // The triangulation holds what is shared: the vertices, the tetrahedra, their
 // free list and counts. A context may serve several triangulations (a start
-// tetrahedron from another one is only a worse start), but its journal
+// tetrahedron from another one is only a worse start; its lists are those of
+// its last operation, on whichever triangulation that was), but its journal
 // belongs to one triangulation and one moment: it undoes the move while that
 // is the triangulation's last change through any context, and not once the
 // triangulation was cleared, copied or assigned to. (Threads working at once
@@ -160,8 +161,8 @@ struct MoveStats {
 // regions, one context each. That is not possible yet: the shared part (the
 // free list, the counts, the growth of the arrays) is not synchronised, so
 // operations must not overlap in time whatever their contexts. The
-// sequential code uses one context; the triangulation's member functions
-// without one use an internal default context.
+// sequential code gives each stage its own context and runs one operation
+// at a time.
 class Context {
  public:
   Context();
@@ -201,6 +202,10 @@ class Context {
   std::unique_ptr<State> state_;
 };
 
+// A copy has the same vertices and tetrahedra in the same slots, and none of
+// any context's state: no journal applies to the copy, nor to a triangulation
+// that was assigned to. A moved-from triangulation may only be cleared,
+// assigned to or destroyed.
 class Triangulation {
  public:
   Triangulation();
@@ -282,10 +287,14 @@ class Triangulation {
                         std::vector<VertexId>& vertices) const;
   Vec3 point_before_move(const Context& ctx) const;
 
-  // Removes everything, and resets the default context.
+  // Removes everything, keeping the arrays' memory. No context's journal
+  // applies afterwards; the contexts keep the rest of their state (a walk
+  // start from before is then only a worse start, as one from another
+  // triangulation), and Context::reset makes one like new.
   void clear();
 
-  // Reserves memory for about n vertices.
+  // Reserves the triangulation's arrays for about n vertices (a context's
+  // marks grow to the tetrahedron array when the context is used).
   void reserve(size_t n_vertices);
 
   // --- point location -----------------------------------------------------
@@ -304,7 +313,9 @@ class Triangulation {
   size_t vertex_capacity() const { return points_.size(); }  // ids are below this
   size_t tet_capacity() const { return n_slots_; }           // ids are below this
   bool is_weighted() const { return weighted_; }
-  // Bytes held by the arrays (the default context's marks included).
+  // Bytes held by the triangulation's own arrays: the vertices' points,
+  // weights, incident tetrahedra and states, the tetrahedron records and the
+  // free list. The contexts' marks and buffers are theirs, not counted here.
   size_t memory_bytes() const;
 
   // --- vertices -----------------------------------------------------------
@@ -378,51 +389,6 @@ class Triangulation {
   // (which, with the others, implies global regularity) and hull convexity.
   ValidityReport validate() const;
 
-  // --- compatibility: to be removed once the mesher and optimizers pass
-  // contexts. The same operations and queries on the internal default
-  // context (the const queries mutate it too: its marks, its walk).
-  InsertResult insert(const Vec3& p, double weight = 0.0, TetId hint = kNoTet) {
-    return insert(default_ctx_, p, weight, hint);
-  }
-  InsertResult insert(const Vec3& p, double weight, TetId hint, const CavityFilter& accept) {
-    return insert(default_ctx_, p, weight, hint, accept);
-  }
-  std::vector<VertexId> insert_bulk(std::span<const Vec3> points,
-                                    std::span<const double> weights = {}, uint64_t seed = 1,
-                                    BulkIds ids = BulkIds::spatial) {
-    return insert_bulk(default_ctx_, points, weights, seed, ids);
-  }
-  void remove(VertexId v) { remove(default_ctx_, v); }
-  InsertStatus move(VertexId v, const Vec3& p, double weight,
-                    MoveHiding hiding = MoveHiding::allow) {
-    return move(default_ctx_, v, p, weight, hiding);
-  }
-  InsertStatus move(VertexId v, const Vec3& p) { return move(default_ctx_, v, p); }
-  void undo_move() { undo_move(default_ctx_); }
-  void tets_before_move(std::vector<TetId>& slots, std::vector<VertexId>& vertices) const {
-    tets_before_move(default_ctx_, slots, vertices);
-  }
-  Vec3 point_before_move() const { return point_before_move(default_ctx_); }
-  TetId locate(const Vec3& p, TetId hint = kNoTet) const { return locate(default_ctx_, p, hint); }
-  void incident_tets(VertexId v, std::vector<TetId>& out) const {
-    incident_tets(default_ctx_, v, out);
-  }
-  void adjacent_vertices(VertexId v, std::vector<VertexId>& out) const {
-    adjacent_vertices(default_ctx_, v, out);
-  }
-  bool find_edge(VertexId a, VertexId b, TetId& t, int& i, int& j) const {
-    return find_edge(default_ctx_, a, b, t, i, j);
-  }
-  bool find_facet(VertexId a, VertexId b, VertexId c, TetId& t, int& f) const {
-    return find_facet(default_ctx_, a, b, c, t, f);
-  }
-  std::span<const TetId> last_removed_tets() const { return default_ctx_.removed(); }
-  std::span<const TetId> last_created_tets() const { return default_ctx_.created(); }
-  std::span<const TetId> last_undo_origins() const { return default_ctx_.undo_origins(); }
-  using MoveStats = triangulation::MoveStats;
-  const MoveStats& move_stats() const { return default_ctx_.move_stats(); }  // since clear()
-  uint64_t locate_fallbacks() const { return default_ctx_.locate_fallbacks(); }
-
  private:
   friend struct TriangulationTestAccess;  // lets the tests corrupt a copy
   friend struct Context::State;           // its journal keeps tetrahedron records
@@ -446,7 +412,7 @@ class Triangulation {
                              const CavityFilter* accept = nullptr);
   TetId new_tet(State& S);
   void kill_tet(TetId t);
-  void reserve(State& S, size_t n_vertices);
+  void reserve(State& S, size_t n_vertices);  // reserve(n), and S's marks
   TetId locate_from(State& S, const Vec3& p, TetId start) const;
   TetId locate_scan(const Vec3& p) const;
   bool conflict(TetId t, const Vec3& p, double w, VertexId key) const;
@@ -542,8 +508,6 @@ class Triangulation {
   };
   Generation generation_;
   uint64_t changes_ = 0;  // operations that changed the triangulation, for the journals
-
-  mutable Context default_ctx_;  // the compatibility layer's
 };
 
 }  // namespace tessa::triangulation
