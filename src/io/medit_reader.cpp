@@ -2,6 +2,8 @@
 // write_medit or another tool wrote it. The file is read in one piece and
 // tokenized by hand (std::from_chars); what medit does not store (vertex
 // dimensions, tetrahedron orientation, triangle sides) is recovered after.
+#include "io/medit_reader.hpp"
+
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -529,9 +531,17 @@ Mesh build(RawMesh&& raw) {
 
 }  // namespace
 
+namespace io {
+
+Mesh parse_medit(std::string_view text, const std::string& name) {
+  return build(MeditParser(text, name).parse());
+}
+
+}  // namespace io
+
 Mesh read_medit(const std::string& path) {
   const FileText text = slurp(path);
-  return build(MeditParser(text.view(), path).parse());
+  return io::parse_medit(text.view(), path);
 }
 
 }  // namespace tessa
