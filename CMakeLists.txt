@@ -13,6 +13,10 @@ option(TESSA_WERROR "Treat warnings as errors" ON)
 option(TESSA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TESSA_BUILD_TESTS "Build the tests" ON)
 option(TESSA_BUILD_BENCH "Build the benchmarks" ON)
+# The libFuzzer targets of the file readers (tests/fuzz, scripts/run-fuzz.sh):
+# clang only; everything is built with ASan + UBSan and libFuzzer's coverage
+# instrumentation, the targets link libFuzzer's main.
+option(TESSA_FUZZ "Build the libFuzzer targets (needs clang++)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(TESSA_WERROR)
@@ -20,6 +24,14 @@ if(TESSA_WERROR)
 endif()
 if(TESSA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TESSA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TESSA_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -35,4 +47,7 @@ if(TESSA_BUILD_EXAMPLES)
 endif()
 if(TESSA_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(TESSA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
