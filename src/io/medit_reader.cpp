@@ -71,11 +71,22 @@ FileText slurp(const std::string& path) {
   return text;
 }
 
-// A token as error messages quote it: at most 40 characters (a binary file
-// has long ones).
+// A token as error messages quote it: its first 40 bytes (a binary file has
+// long tokens), each byte that is not printable ASCII as \xNN, so that the
+// message stays one printable line (a NUL would also cut what() short).
 std::string quoted(std::string_view token) {
+  static constexpr char kHex[] = "0123456789abcdef";
   std::string out(1, '\'');
-  out.append(token.substr(0, 40));
+  for (const char c : token.substr(0, 40)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u > 0x20 && u < 0x7f) {
+      out += c;
+    } else {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    }
+  }
   out.append(token.size() > 40 ? "...'" : "'");
   return out;
 }

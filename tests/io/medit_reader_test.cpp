@@ -14,6 +14,7 @@
 #include <tuple>
 #include <vector>
 
+#include "io/medit_reader.hpp"
 #include "io/output.hpp"
 #include "process.hpp"
 #include "tessa/tessa.hpp"
@@ -415,6 +416,30 @@ TEST(ReadMedit, MalformedEdgesAndCornersNameTheLine) {
   // Corners before the vertices they name.
   expect_bad_file("MeshVersionFormatted 2\nDimension 3\nCorners 1 1\nVertices 1 0 0 0 1\n", 3,
                   "corner 1: vertex index 1 out of range 1..0");
+}
+
+// A fuzzer finding: tokens were quoted byte for byte, so a binary file (a
+// .meshb) gave a message cut at its first NUL and others carried raw control
+// bytes. Bytes outside printable ASCII are now quoted as \xNN.
+TEST(ReadMedit, MessagesQuoteBinaryBytesAsEscapes) {
+  using namespace std::string_literals;
+  expect_bad_file("MeshVersionFormatted 2\nDimension 3\nVert\0ices 0\n"s, 3,
+                  "unknown keyword 'Vert\\x00ices'");
+  expect_bad_file("\x01\0\0\0\x02\0\0\0"s, 1, "found '\\x01\\x00\\x00\\x00\\x02\\x00\\x00\\x00')");
+  expect_bad_file("MeshVersionFormatted 2\nDimension 3\nVertices 1\n0 \x1b[1m0 0 1\n", 4,
+                  "bad number '\\x1b[1m0' in Vertices record 1 of 1");
+  const std::string message = [] {
+    try {
+      io::parse_medit("Mesh\xc3\xa9\x7f\t", "x.mesh");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }();
+  EXPECT_EQ(
+      message,
+      "cannot read 'x.mesh': line 1: not a medit file (expected 'MeshVersionFormatted', found "
+      "'Mesh\\xc3\\xa9\\x7f')");
 }
 
 // Random damage to a valid file (bytes changed, removed, duplicated, cut
