@@ -383,32 +383,27 @@ class MeditParser {
   RawMesh raw_;
 };
 
-// Triangles keyed by their sorted vertices, open addressing; triangles with
-// the same vertices are chained.
+// Triangles keyed by their sorted vertices, open addressing. Triangles with
+// the same vertices form a group, named by its first triangle in file order.
 class TriangleTable {
  public:
   explicit TriangleTable(const std::vector<std::array<uint32_t, 3>>& triangles)
-      : keys_(triangles.size()), next_(triangles.size(), kNone) {
+      : keys_(triangles.size()), first_(triangles.size()) {
     size_t capacity = 16;
     while (capacity < 2 * triangles.size()) capacity *= 2;
     slots_.assign(capacity, kNone);
     for (size_t i = 0; i < triangles.size(); ++i) {
       keys_[i] = sorted(triangles[i]);
-      size_t s = slot_of(keys_[i]);
-      if (slots_[s] == kNone) {
-        slots_[s] = uint32_t(i);
-      } else {  // append to the chain, keeping file order
-        uint32_t j = slots_[s];
-        while (next_[j] != kNone) j = next_[j];
-        next_[j] = uint32_t(i);
-      }
+      uint32_t& slot = slots_[slot_of(keys_[i])];
+      if (slot == kNone) slot = uint32_t(i);
+      first_[i] = slot;
     }
   }
 
-  // The first triangle with these (sorted) vertices, or kNone; next(i) the
-  // following one.
+  // The first triangle with these (sorted) vertices, or kNone; first(i) that
+  // of triangle i's group.
   uint32_t find(const std::array<uint32_t, 3>& key) const { return slots_[slot_of(key)]; }
-  uint32_t next(uint32_t i) const { return next_[i]; }
+  uint32_t first(size_t i) const { return first_[i]; }
 
   static std::array<uint32_t, 3> sorted(std::array<uint32_t, 3> f) {
     if (f[0] > f[1]) std::swap(f[0], f[1]);
@@ -430,7 +425,7 @@ class TriangleTable {
   }
 
   std::vector<std::array<uint32_t, 3>> keys_;
-  std::vector<uint32_t> next_;
+  std::vector<uint32_t> first_;
   std::vector<uint32_t> slots_;
 };
 
@@ -500,7 +495,10 @@ Mesh build(RawMesh&& raw) {
   m.edge_curve = std::move(raw.edge_ref);
 
   // Triangle sides: the tetrahedron behind each triangle (its normal points
-  // away from it) and the one in front.
+  // away from it) and the one in front. Triangles with the same vertices have
+  // the same two, swapped for those that go round the other way: they are
+  // found once, for the first triangle of the group, so that a file repeating
+  // a triangle or a tetrahedron many times is still read in linear time.
   m.triangles = std::move(raw.triangles);
   m.triangle_patch = std::move(raw.triangle_ref);
   const size_t nt = m.triangles.size();
@@ -517,11 +515,21 @@ Mesh build(RawMesh&& raw) {
       for (const auto& face : kOutwardFace) {
         if (!on[face[0]] || !on[face[1]] || !on[face[2]]) continue;
         const std::array<uint32_t, 3> f{q[face[0]], q[face[1]], q[face[2]]};
-        for (uint32_t i = table.find(TriangleTable::sorted(f)); i != kNone; i = table.next(i)) {
-          uint32_t& side = same_turn(m.triangles[i], f) ? behind[i] : front[i];
-          if (side == kNone) side = uint32_t(t);
-        }
+        const uint32_t g = table.find(TriangleTable::sorted(f));
+        if (g == kNone) continue;
+        uint32_t& side = same_turn(m.triangles[g], f) ? behind[g] : front[g];
+        if (side == kNone) side = uint32_t(t);
       }
+    }
+    // The rest of each group from its first triangle (found before it). A
+    // triangle with a repeated vertex is no face of a tetrahedron: its group
+    // has neither side, whichever way it is said to turn.
+    for (size_t i = 0; i < nt; ++i) {
+      const uint32_t g = table.first(i);
+      if (g == i) continue;
+      const bool same = same_turn(m.triangles[i], m.triangles[g]);
+      behind[i] = same ? behind[g] : front[g];
+      front[i] = same ? front[g] : behind[g];
     }
   }
   m.triangle_sides.resize(nt);

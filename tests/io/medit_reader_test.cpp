@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <random>
@@ -257,6 +258,50 @@ TEST(ReadMedit, InterfaceTriangleSeenFromTheLargerLabel) {
     EXPECT_EQ(m.tetrahedron_subdomain, (std::vector<int32_t>{4, 3, 1}));
     expect_positive(m);
   }
+}
+
+// A triangle given more than once: every copy gets the sides of the first,
+// turned like it; one with a repeated vertex has no side.
+TEST(ReadMedit, RepeatedTrianglesShareTheirSides) {
+  const Mesh m = read_text_mesh(
+      "MeshVersionFormatted 2\nDimension 3\nVertices\n6\n"
+      "0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 -1 0\n2 2 2 0\n"
+      "Triangles 5\n1 2 3 5\n1 3 2 6\n2 1 3 7\n1 1 2 8\n1 2 1 9\n"
+      "Tetrahedra 2\n1 2 3 4 4\n1 2 3 5 3\nEnd\n");
+  ASSERT_EQ(m.triangles.size(), 5u);
+  EXPECT_EQ(m.triangle_patch, (std::vector<int32_t>{5, 6, 7, 8, 9}));
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(m.triangle_sides[i], (std::array<int32_t, 2>{4, 3})) << i;
+    const auto& f = m.triangles[i];
+    EXPECT_LT(cross(m.vertices[f[1]] - m.vertices[f[0]], m.vertices[f[2]] - m.vertices[f[0]]).z, 0)
+        << i;
+  }
+  EXPECT_EQ(m.triangle_sides[3], (std::array<int32_t, 2>{0, 0}));
+  EXPECT_EQ(m.triangle_sides[4], (std::array<int32_t, 2>{0, 0}));
+}
+
+// Found beside the fuzzer (its inputs are too small to show it): the copies
+// of a triangle were chained, and every new copy and every tetrahedron face
+// walked the chain, so reading was quadratic in the copies (40000 copies of
+// one triangle took 46 s under ASan). Now a group of copies is looked up
+// once: 200000 copies of a triangle and of a tetrahedron take well under a
+// second.
+TEST(ReadMedit, ManyCopiesOfATriangleReadInLinearTime) {
+  std::string text = std::string(kOneTet) + "Triangles 200000\n";
+  for (int i = 0; i < 200000; ++i) text += i % 2 ? "1 2 3 1\n" : "1 3 2 1\n";
+  text += "Tetrahedra 200000\n";
+  for (int i = 0; i < 200000; ++i) text += "1 2 3 4 2\n";
+  const auto start = std::chrono::steady_clock::now();
+  const Mesh m = io::parse_medit(text, "copies.mesh");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(m.triangles.size(), 200000u);
+  EXPECT_EQ(m.triangle_sides[0], (std::array<int32_t, 2>{2, 0}));
+  EXPECT_EQ(m.triangle_sides[199999], (std::array<int32_t, 2>{2, 0}));
+  EXPECT_EQ(m.triangles[0], m.triangles[199999]);  // both turned to face out
+  // Generous, for a loaded machine and the sanitizers; the quadratic reading
+  // took minutes.
+  EXPECT_LT(seconds, 20) << seconds;
 }
 
 TEST(ReadMedit, VertexDimensionFromTheLowestFeature) {
