@@ -290,15 +290,23 @@ class MeditParser {
 
   // The record count of a section; the arrays get room for no more records
   // than the rest of the file could hold (two characters a number), so that a
-  // bad count cannot exhaust memory.
+  // bad count cannot exhaust memory. Room grows at least twofold, as
+  // push_back's does: reserving just enough for each of many small sections
+  // would copy the arrays every time, quadratic in the sections.
   template <class... V>
   size_t count(const char* section, int record_size, V&... arrays) {
     const auto n = in_.number<uint64_t>(Where{section, Where::kCount});
     if constexpr (sizeof...(V) != 0) {
       const uint64_t room = std::min<uint64_t>(n, in_.remaining() / (2 * size_t(record_size)));
-      (arrays.reserve(arrays.size() + size_t(room)), ...);
+      (grow(arrays, size_t(room)), ...);
     }
     return size_t(n);
+  }
+
+  template <class V>
+  static void grow(V& array, size_t more) {
+    const size_t want = array.size() + more;
+    if (want > array.capacity()) array.reserve(std::max(want, 2 * array.capacity()));
   }
 
   void vertices() {

@@ -304,6 +304,28 @@ TEST(ReadMedit, ManyCopiesOfATriangleReadInLinearTime) {
   EXPECT_LT(seconds, 20) << seconds;
 }
 
+// Found beside the fuzzer too: every section reserved room for just its own
+// records, so a file of many small sections copied the arrays at each one
+// (100000 one-corner sections took 40 s under ASan; the file below 67 s in
+// a release build, 0.35 s now). Room now grows twofold.
+TEST(ReadMedit, ManySmallSectionsReadInLinearTime) {
+  std::string text = kOneTet;
+  for (int i = 0; i < 100000; ++i) {
+    text +=
+        "Vertices 1 0 0 2 0\nEdges 1 1 2 0\nTriangles 1 1 2 3 0\nTetrahedra 1 1 2 3 4 1\n"
+        "Corners 1 1\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const Mesh m = io::parse_medit(text, "sections.mesh");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(m.vertices.size(), 100004u);
+  EXPECT_EQ(m.edges.size(), 100000u);
+  EXPECT_EQ(m.triangles.size(), 100000u);
+  EXPECT_EQ(m.tetrahedra.size(), 100000u);
+  EXPECT_LT(seconds, 20) << seconds;  // generous, as above
+}
+
 TEST(ReadMedit, VertexDimensionFromTheLowestFeature) {
   // Vertex 1 a corner on edges, 2 on edges of curves 6 and 3 and on the
   // triangle, 3 on curve 3 and the triangle, 4 on curve 8 only, 5 on the
