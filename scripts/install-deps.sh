@@ -3,6 +3,9 @@
 # Usage: bash scripts/install-deps.sh [--bench]   (--bench adds CGAL for bench/)
 set -euo pipefail
 pkgs=(cmake g++ make libgtest-dev libgmp-dev clang-format libmuparser-dev python3-meshio python3-numpy libcli11-dev)
+# The readers' fuzz targets (scripts/run-fuzz.sh): clang, and the runtimes of
+# -fsanitize=fuzzer,address,undefined (only recommended by clang, so named).
+pkgs+=(clang libclang-rt-14-dev)
 if [[ "${1:-}" == "--bench" ]]; then
   pkgs+=(libcgal-dev valgrind)
 fi
