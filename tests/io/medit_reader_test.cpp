@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <random>
@@ -285,45 +284,36 @@ TEST(ReadMedit, RepeatedTrianglesShareTheirSides) {
 // walked the chain, so reading was quadratic in the copies (40000 copies of
 // one triangle took 46 s under ASan). Now a group of copies is looked up
 // once: 200000 copies of a triangle and of a tetrahedron take well under a
-// second.
-TEST(ReadMedit, ManyCopiesOfATriangleReadInLinearTime) {
+// second. The test checks the result at that size; it asserts no time (tests
+// never do), the size only makes a quadratic reader conspicuous.
+TEST(ReadMedit, ManyCopiesOfATriangle) {
   std::string text = std::string(kOneTet) + "Triangles 200000\n";
   for (int i = 0; i < 200000; ++i) text += i % 2 ? "1 2 3 1\n" : "1 3 2 1\n";
   text += "Tetrahedra 200000\n";
   for (int i = 0; i < 200000; ++i) text += "1 2 3 4 2\n";
-  const auto start = std::chrono::steady_clock::now();
   const Mesh m = io::parse_medit(text, "copies.mesh");
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(m.triangles.size(), 200000u);
   EXPECT_EQ(m.triangle_sides[0], (std::array<int32_t, 2>{2, 0}));
   EXPECT_EQ(m.triangle_sides[199999], (std::array<int32_t, 2>{2, 0}));
   EXPECT_EQ(m.triangles[0], m.triangles[199999]);  // both turned to face out
-  // Generous, for a loaded machine and the sanitizers; the quadratic reading
-  // took minutes.
-  EXPECT_LT(seconds, 20) << seconds;
 }
 
 // Found beside the fuzzer too: every section reserved room for just its own
 // records, so a file of many small sections copied the arrays at each one
 // (100000 one-corner sections took 40 s under ASan; the file below 67 s in
 // a release build, 0.35 s now). Room now grows twofold.
-TEST(ReadMedit, ManySmallSectionsReadInLinearTime) {
+TEST(ReadMedit, ManySmallSections) {
   std::string text = kOneTet;
   for (int i = 0; i < 100000; ++i) {
     text +=
         "Vertices 1 0 0 2 0\nEdges 1 1 2 0\nTriangles 1 1 2 3 0\nTetrahedra 1 1 2 3 4 1\n"
         "Corners 1 1\n";
   }
-  const auto start = std::chrono::steady_clock::now();
   const Mesh m = io::parse_medit(text, "sections.mesh");
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(m.vertices.size(), 100004u);
   EXPECT_EQ(m.edges.size(), 100000u);
   EXPECT_EQ(m.triangles.size(), 100000u);
   EXPECT_EQ(m.tetrahedra.size(), 100000u);
-  EXPECT_LT(seconds, 20) << seconds;  // generous, as above
 }
 
 TEST(ReadMedit, VertexDimensionFromTheLowestFeature) {
