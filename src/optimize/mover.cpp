@@ -52,6 +52,16 @@ double fast_min_dihedral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 Mover::Mover(mesher::MeshComplex& complex)
     : c_(complex), tri_(complex.mutable_triangulation()), domain_(complex.domain()) {
   c_.set_oracle_cache(std::make_unique<mesher::OracleCache>());
+  std::vector<uint8_t> has_facet(tri_.vertex_capacity(), 0);
+  c_.for_each_facet([&](TetId t, int f, const mesher::FacetInfo&) {
+    for (int k = 0; k < 3; ++k) has_facet[tri_.vertex(t, kFacet[f][k])] = 1;
+  });
+  facetless_.assign(tri_.vertex_capacity(), 0);
+  for (VertexId v = 0; v < tri_.vertex_capacity(); ++v)
+    if (tri_.is_active(v) && c_.vertex_dimension(v) <= 2 && !has_facet[v]) {
+      facetless_[v] = 1;
+      ++facetless_count_;
+    }
 }
 
 Mover::~Mover() {
@@ -249,7 +259,11 @@ double Mover::created_min() const {
 
 // The complex stays a surface mesh of the domain's surfaces: its facets only
 // join surface vertices, and no surface vertex around the change lost all its
-// facets.
+// facets. A vertex that had none when the Mover was made is not asked to
+// have one: refinement leaves such vertices on components smaller than its
+// sample (a ball of radius 0.12 at facet size 0.1 among 300 has one or two
+// boundary points and no facet), and asking it refused every move near one
+// (the 300 balls ended at 0.16 degrees, 17.1 without it).
 bool Mover::region_sound(VertexId v) const {
   const auto created = ctx_.created();
   scratch_.clear();
@@ -266,6 +280,7 @@ bool Mover::region_sound(VertexId v) const {
   std::sort(scratch_.begin(), scratch_.end());
   scratch_.erase(std::unique(scratch_.begin(), scratch_.end()), scratch_.end());
   for (VertexId u : scratch_) {
+    if (u < facetless_.size() && facetless_[u]) continue;
     bool has = false;
     for (TetId t : created) {
       const int i = tri_.index_of(t, u);

@@ -90,20 +90,26 @@ class Mover {
 
   // Moves v to (p, w). Kept when: every facet of the complex in the changed
   // region has its vertices on surfaces, every surface vertex there keeps a
-  // facet of the complex, a volume vertex stays in its subdomain, and the
-  // smallest angle of the mesh tetrahedra the move created is > must_beat
-  // (>= when `allow_equal`). Otherwise undone. Returns whether it was kept;
-  // *created_min receives the smallest angle of the created tetrahedra.
-  // With `max_exchange` finite, the move is also undone when it passes more
-  // than that share of the changed region's volume from one subdomain (or
-  // the outside) to another: half the sum over labels of |volume after -
-  // volume before|. A move that would hide a vertex (the moved one, or one
-  // it comes close to: weights) is refused before anything changes.
+  // facet of the complex (unless it had none: facetless_vertices), a volume
+  // vertex stays in its subdomain, and the smallest angle of the mesh
+  // tetrahedra the move created is > must_beat (>= when `allow_equal`).
+  // Otherwise undone. Returns whether it was kept; *created_min receives the
+  // smallest angle of the created tetrahedra. With `max_exchange` finite,
+  // the move is also undone when it passes more than that share of the
+  // changed region's volume from one subdomain (or the outside) to another:
+  // half the sum over labels of |volume after - volume before|. A move that
+  // would hide a vertex (the moved one, or one it comes close to: weights)
+  // is refused before anything changes.
   bool try_move(VertexId v, const Vec3& p, double w, double must_beat, bool allow_equal = false,
                 double* created_min = nullptr, double max_exchange = INFINITY);
 
   // Tetrahedra the last kept move created (alive now).
   std::span<const TetId> last_created() const { return ctx_.created(); }
+
+  // Surface vertices without a facet of the complex when the Mover was made
+  // (refinement leaves them on components too small for its sample). A move
+  // may leave them so; any other surface vertex must keep a facet.
+  size_t facetless_vertices() const { return facetless_count_; }
 
   size_t attempts() const { return attempts_; }
   size_t undone() const { return undone_; }
@@ -153,6 +159,8 @@ class Mover {
   mutable std::vector<std::pair<int, double>> label_volume_;
   mutable std::vector<uint32_t> cache_version_;  // version + 1 of the cached angle; 0: none
   mutable std::vector<double> cache_angle_;
+  std::vector<uint8_t> facetless_;  // per vertex id: facetless at the start
+  size_t facetless_count_ = 0;
   size_t attempts_ = 0, undone_ = 0;
 };
 
