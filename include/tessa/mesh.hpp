@@ -38,6 +38,7 @@ struct OptimizerReport {
   double seconds = 0;
   size_t iterations = 0;  // smoother iterations, or passes over the slivers
   size_t moves = 0;       // vertex moves or weight changes kept
+  size_t inserted = 0;    // volume vertices the perturber added in slivers no move fixed
   double min_dihedral_before = 0, min_dihedral_after = 0;  // degrees, over the mesh
 };
 

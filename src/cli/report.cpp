@@ -62,10 +62,12 @@ void print_optimizer_reports(const Mesh& mesh) {
   for (const OptimizerReport& r : mesh.optimization) {
     const bool smoother = r.name == "odt" || r.name == "lloyd";
     const std::string iterations = smoother ? std::to_string(r.iterations) + " iterations, " : "";
+    const std::string inserted =
+        r.inserted > 0 ? ", " + std::to_string(r.inserted) + " vertices inserted" : "";
     std::fprintf(stderr,
-                 "tessa: %s: stopped: %s (%.2f s, %s%zu moves, min dihedral %.1f -> %.1f deg)\n",
+                 "tessa: %s: stopped: %s (%.2f s, %s%zu moves%s, min dihedral %.1f -> %.1f deg)\n",
                  r.name.c_str(), to_string(r.stop), r.seconds, iterations.c_str(), r.moves,
-                 r.min_dihedral_before, r.min_dihedral_after);
+                 inserted.c_str(), r.min_dihedral_before, r.min_dihedral_after);
   }
 }
 

@@ -173,6 +173,7 @@ class JsonWriter {
       append(r.seconds);
       text_ += ", \"iterations\": " + std::to_string(r.iterations);
       text_ += ", \"moves\": " + std::to_string(r.moves);
+      text_ += ", \"inserted\": " + std::to_string(r.inserted);
       text_ += ", \"min_dihedral_before\": ";
       append(r.min_dihedral_before);
       text_ += ", \"min_dihedral_after\": ";

@@ -371,4 +371,50 @@ bool Mover::try_move(VertexId v, const Vec3& p, double w, double must_beat, bool
   return false;
 }
 
+bool Mover::try_insert(const Vec3& p, int subdomain, TetId hint) {
+  ++attempts_;
+  if (domain_.subdomain(p) != subdomain) return false;
+  double replaced_min = 180;
+  // Every vertex of the cavity must stay on its boundary: one inside would
+  // be hidden by the new vertex (weights), which its removal could not undo.
+  const triangulation::Triangulation::CavityFilter accept = [&](std::span<const TetId> cavity) {
+    scratch_.assign(cavity.begin(), cavity.end());
+    std::sort(scratch_.begin(), scratch_.end());
+    old_vertices_.clear();
+    for (TetId t : cavity) {
+      if (!tri_.is_infinite(t) && in_mesh(t)) replaced_min = std::min(replaced_min, angle(t));
+      for (int i = 0; i < 4; ++i) old_vertices_.push_back(tri_.vertex(t, i));
+    }
+    std::sort(old_vertices_.begin(), old_vertices_.end());
+    old_vertices_.erase(std::unique(old_vertices_.begin(), old_vertices_.end()),
+                        old_vertices_.end());
+    for (VertexId u : old_vertices_) {
+      if (u == triangulation::kGhost) continue;
+      bool on_boundary = false;
+      for (TetId t : cavity) {
+        const int iu = tri_.index_of(t, u);
+        if (iu < 0) continue;
+        for (int f = 0; f < 4 && !on_boundary; ++f)
+          on_boundary =
+              f != iu && !std::binary_search(scratch_.begin(), scratch_.end(), tri_.neighbor(t, f));
+        if (on_boundary) break;
+      }
+      if (!on_boundary) return false;
+    }
+    return true;
+  };
+  const auto r = c_.insert(ctx_, p, 0.0, 3, subdomain, hint, nullptr, &accept);
+  forget_stars();
+  if (r.status != triangulation::InsertStatus::inserted) {
+    ++undone_;
+    return false;
+  }
+  if (created_min() > replaced_min && region_sound(r.vertex)) return true;
+  ++undone_;
+  tri_.remove(ctx_, r.vertex);
+  forget_stars();
+  c_.update(ctx_.removed(), ctx_.created());
+  return false;
+}
+
 }  // namespace tessa::optimize

@@ -103,7 +103,15 @@ class Mover {
   bool try_move(VertexId v, const Vec3& p, double w, double must_beat, bool allow_equal = false,
                 double* created_min = nullptr, double max_exchange = INFINITY);
 
-  // Tetrahedra the last kept move created (alive now).
+  // Inserts a volume vertex of subdomain `subdomain` at p (weight 0), the
+  // search starting at `hint`. Kept when p is in that subdomain, no vertex is
+  // hidden (the cavity has none inside), the region stays sound (as for
+  // try_move) and the smallest angle of the mesh tetrahedra it created beats
+  // the smallest of those it replaced; otherwise removed again (the regular
+  // triangulation, and so the complex, is a function of its vertices).
+  bool try_insert(const Vec3& p, int subdomain, TetId hint);
+
+  // Tetrahedra the last kept move or insertion created (alive now).
   std::span<const TetId> last_created() const { return ctx_.created(); }
 
   // Surface vertices without a facet of the complex when the Mover was made

@@ -53,6 +53,16 @@ constexpr double kBlindShortest = 0.01, kBlindLongest = 0.6;
 // subdomain's volume) unlimited junction moves took the total past 1%; 5%
 // per move keeps it at 0.99% and most of the gain in angle.
 constexpr double kJunctionExchange = 0.05;
+// Volume vertices inserted in the slivers that no move fixed: at the label
+// point (the weighted circumcentre) and at random points within
+// kInsertSpread times the circumradius of it, kInsertTries in all per
+// sliver, in up to kInsertRounds rounds, each followed by the passes again.
+// Where every corner of a sliver is on the surface (a thin part of the
+// domain holds no volume vertex: the torus at facet size 0.15 has none)
+// moves stay on the surface and could not lift the last slivers above 13.6
+// degrees, even by brute force; a vertex inside the sliver splits it.
+constexpr int kInsertRounds = 4, kInsertTries = 8;
+constexpr double kInsertSpread = 0.3;
 
 class Perturber {
  public:
@@ -60,6 +70,8 @@ class Perturber {
 
   // Tries to raise the smallest angle of t by moving one of its vertices.
   bool improve(TetId t);
+  // Tries to replace t by inserting a volume vertex in it (Mover::try_insert).
+  bool split(TetId t);
   // Candidates tried for real per kind, random directions per vertex, and
   // blind tries: raised for the few slivers the first passes leave.
   int max_tries = 3, random_directions = 8, blind_tries = 0;
@@ -235,6 +247,20 @@ bool Perturber::try_at(VertexId v, const Vec3& q, double before) {
   return m_.try_move(v, q, m_.tri().weight(v), before, false, nullptr, cap);
 }
 
+bool Perturber::split(TetId t) {
+  const auto& tri = m_.tri();
+  const int label = m_.complex().label(t);
+  if (label <= 0) return false;
+  const Vec3 c = m_.complex().label_point(t);
+  const VertexId a = tri.vertex(t, 0);
+  const double r = std::sqrt(std::max(squared_distance(c, tri.point(a)) - tri.weight(a), 0.0));
+  for (int k = 0; k < kInsertTries; ++k) {
+    const Vec3 q = k == 0 ? c : c + (kInsertSpread * r * std::cbrt(uniform())) * random_unit();
+    if (m_.try_insert(q, label, t)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
@@ -275,7 +301,7 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
   // Passes over the tetrahedra below the bound, worst first; a pass that kept
   // moves is followed by another at the same bound (what failed may succeed
   // now that its neighbours changed), up to kMaxPasses.
-  int passes_at_bound = 0;
+  int passes_at_bound = 0, insert_rounds = 0;
   size_t kept_at_bound = 0;
   for (;;) {
     ++rep.iterations;
@@ -341,6 +367,30 @@ OptimizerReport perturb(Mover& m, const PerturberOptions& o, uint64_t seed,
       passes_at_bound = 0;
       kept_at_bound = 0;
       continue;
+    }
+    // Then volume vertices in what is left, worst first, and the passes again.
+    if (insert_rounds < kInsertRounds) {
+      ++insert_rounds;
+      SliverQueue left(m);
+      left.offer_all(bound);
+      std::vector<Sliver> slivers;
+      while (!left.empty()) slivers.push_back(left.pop());
+      size_t inserted = 0;
+      bool out_of_time = false;
+      for (const Sliver& s : slivers) {
+        if ((out_of_time = clock.tick(progress, "perturb", tri.number_of_vertices(), rep.stop)))
+          break;
+        if (left.current(s)) inserted += P.split(s.t);
+      }
+      rep.inserted += inserted;
+      if (out_of_time) break;
+      if (inserted > 0) {
+        changed.resize(tri.vertex_capacity(), kept_total);
+        failed.clear();  // everything may be tried again
+        passes_at_bound = 0;
+        kept_at_bound = 0;
+        continue;
+      }
     }
     rep.stop = m.mesh_min() >= bound ? OptimizeStop::bound_reached : OptimizeStop::cannot_improve;
     break;

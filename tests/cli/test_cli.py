@@ -25,7 +25,7 @@ failures = []
 # tessa: perturb: stopped: bound_reached (1.23 s, 456 moves, min dihedral 3.1 -> 12.4 deg)
 REPORT = re.compile(r"^tessa: (odt|lloyd|pre-exude|perturb|exude): stopped: "
                     r"(bound_reached|time_limit|converged|iteration_limit|cannot_improve|cancelled)"
-                    r" \(\d+\.\d\d s, (\d+ iterations, )?\d+ moves, "
+                    r" \(\d+\.\d\d s, (\d+ iterations, )?\d+ moves(, \d+ vertices inserted)?, "
                     r"min dihedral -?\d+\.\d -> -?\d+\.\d deg\)$")
 
 
@@ -325,7 +325,7 @@ def test_mesh_optimizers_stats(tmp):
     check(names == ["odt", "pre-exude", "perturb", "exude"], "mesh --odt: optimizers %r" % names)
     check(report_names(p, args) == names, "mesh --odt: report lines %r" % p.stderr)
     for r in stats.get("optimizers", []):
-        for key in ["stop", "seconds", "iterations", "moves", "min_dihedral_before",
+        for key in ["stop", "seconds", "iterations", "moves", "inserted", "min_dihedral_before",
                     "min_dihedral_after"]:
             check(key in r, "mesh --odt: report lacks %s: %r" % (key, r))
     if names[:1] == ["odt"]:

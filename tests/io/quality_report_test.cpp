@@ -151,6 +151,7 @@ TEST(StatsJson, OptimizerReports) {
   odt.seconds = 0.1;
   odt.iterations = 12;
   odt.moves = 3456;
+  odt.inserted = 7;
   odt.min_dihedral_before = 1.0 / 3;
   odt.min_dihedral_after = 12.5;
   OptimizerReport exude;
@@ -163,12 +164,13 @@ TEST(StatsJson, OptimizerReports) {
   const JsonValue j = parse_json(json);
   ASSERT_EQ(j["optimizers"].size(), 2u);
   const JsonValue& a = j["optimizers"][0];
-  EXPECT_EQ(a.size(), 7u);
+  EXPECT_EQ(a.size(), 8u);
   EXPECT_EQ(a["name"].string, "odt");
   EXPECT_EQ(a["stop"].string, "converged");
   EXPECT_EQ(a["seconds"].number, 0.1);
   EXPECT_EQ(a["iterations"].number, 12);
   EXPECT_EQ(a["moves"].number, 3456);
+  EXPECT_EQ(a["inserted"].number, 7);
   EXPECT_EQ(a["min_dihedral_before"].number, 1.0 / 3);
   EXPECT_EQ(a["min_dihedral_after"].number, 12.5);
   const JsonValue& b = j["optimizers"][1];
