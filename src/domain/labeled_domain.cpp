@@ -27,7 +27,7 @@ namespace {
 constexpr int kBaseResolution = 64;
 constexpr int kFineResolution = 128;
 constexpr int kMaxResolution = 256;
-static_assert(kMaxResolution <= kMaxSamplingCells);
+static_assert(kMaxResolution + 1 <= kMaxSamplingCells);  // the shifted grid has one more cell
 
 void check_sphere(const BoundingSphere& sphere, double relative_error) {
   if (!is_finite(sphere.center)) {
@@ -265,25 +265,62 @@ std::pair<int, int> LabeledDomain::patch_sides(int patch) const {
   return sides;
 }
 
-std::vector<SurfacePoint> LabeledDomain::initial_points(int n, uint64_t /*seed*/) const {
-  std::vector<SurfacePoint> points = sample_boundary(n, kBaseResolution);
+std::vector<SurfacePoint> LabeledDomain::initial_points(int n, uint64_t seed) const {
+  std::vector<SurfacePoint> points = sample_boundary(n, kBaseResolution, seed);
   // Resample when the grid is too coarse for n (a few points lost to the
   // duplicate filter do not count) or saw no boundary at all.
   const auto found = static_cast<long long>(points.size());
   if (points.empty() || 8 * found < 7 * static_cast<long long>(n)) {
-    points = sample_boundary(n, kFineResolution);
+    points = sample_boundary(n, kFineResolution, seed);
   }
   return points;
 }
 
-std::vector<SurfacePoint> LabeledDomain::sample_boundary(int n, int resolution) const {
+namespace {
+
+// splitmix64 (Steele, Lea and Flood 2014): a well-mixed 64-bit value from any
+// seed, consecutive seeds included.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+Vec3 LabeledDomain::grid_offset(uint64_t seed) {
+  // Three 21-bit fractions in [0, 1), taken relative to those of seed 1 so
+  // that the default seed keeps the unshifted grid (and the meshes made
+  // before the seed moved the grid).
+  const std::uint64_t h = mix(seed), h1 = mix(1);
+  const auto fraction = [&](int i) {
+    const std::uint64_t bits = ((h >> (21 * i)) - (h1 >> (21 * i))) & 0x1FFFFF;
+    return double(bits) * 0x1p-21;
+  };
+  return {fraction(0), fraction(1), fraction(2)};
+}
+
+SamplingGrid LabeledDomain::sampling_grid(int resolution, uint64_t seed) const {
   if (resolution < 2 || resolution > kMaxResolution) {
     throw DomainError("sampling resolution " + std::to_string(resolution) + " is not in 2.." +
                       std::to_string(kMaxResolution));
   }
   const double spacing = 2.0 * sphere_.radius / resolution;
-  const SamplingGrid grid{
-      bbox().min, {spacing, spacing, spacing}, {resolution, resolution, resolution}};
+  const Vec3 offset = grid_offset(seed);
+  if (offset == Vec3{0, 0, 0}) {
+    return {bbox().min, {spacing, spacing, spacing}, {resolution, resolution, resolution}};
+  }
+  // Shifted back by the seed's fraction of a cell and one cell longer, so
+  // that the grid still covers the box.
+  return {bbox().min - spacing * offset,
+          {spacing, spacing, spacing},
+          {resolution + 1, resolution + 1, resolution + 1}};
+}
+
+std::vector<SurfacePoint> LabeledDomain::sample_boundary(int n, int resolution,
+                                                         uint64_t seed) const {
+  const SamplingGrid grid = sampling_grid(resolution, seed);
   const BoundaryQueries queries{[this](const Vec3& a, const Vec3& b) { return intersect(a, b); },
                                 patch_index, error_bound_};
   return sample_grid_boundary(

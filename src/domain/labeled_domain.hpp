@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "domain/boundary_sampler.hpp"
 #include "tessa/domain.hpp"
 
 namespace tessa::domain {
@@ -66,22 +67,32 @@ class LabeledDomain final : public Domain {
   // to a 1e-6 bound takes about 20. Throws DomainError for a non-finite
   // endpoint.
   std::optional<SurfacePoint> intersect(const Vec3& a, const Vec3& b) const override;
-  // sample_boundary(n, 64), or sample_boundary(n, 128) when that finds no
-  // point or fewer than 7n/8 of them. Empty when the domain is empty or
-  // smaller than about a cell of the 128 grid (1/64 of the sphere's radius).
-  // Crossings are found between differing labels only.
+  // sample_boundary(n, 64, seed), or sample_boundary(n, 128, seed) when that
+  // finds no point or fewer than 7n/8 of them. Empty when the domain is empty
+  // or smaller than about a cell of the 128 grid (1/64 of the sphere's
+  // radius). Crossings are found between differing labels only.
   bool crossings_follow_labels() const override { return true; }
-  // The seed is not used yet: the sample is the same for every seed.
   std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const override;
   std::pair<int, int> patch_sides(int patch) const override;
   double error_bound() const override { return error_bound_; }
 
+  // The grid of sample_boundary: `resolution` cells of 2 radius / resolution
+  // along each side of bbox() (2..256; DomainError otherwise), shifted back
+  // from bbox().min by grid_offset(seed) cells and, when shifted, one cell
+  // longer, so that it covers the box for every seed. The seed is all that
+  // moves the sample.
+  SamplingGrid sampling_grid(int resolution, uint64_t seed) const;
+  // The shift of the grid for a seed, in cells along x, y and z: each in
+  // [0, 1), a hash of the seed (different for neighbouring seeds); zero for
+  // seed 1, the default.
+  static Vec3 grid_offset(uint64_t seed);
+
   // sample_grid_boundary (boundary_sampler.hpp, which says what it
-  // guarantees) on a grid of `resolution` cells along each side of bbox()
-  // (2..256; DomainError otherwise), labeled by subdomain(), with intersect()
-  // and patch_index, points within error_bound() of an earlier one dropped.
-  // Deterministic; empty when no grid edge crosses the boundary.
-  std::vector<SurfacePoint> sample_boundary(int n, int resolution) const;
+  // guarantees) on sampling_grid(resolution, seed), labeled by subdomain(),
+  // with intersect() and patch_index, points within error_bound() of an
+  // earlier one dropped. Deterministic; empty when no grid edge crosses the
+  // boundary.
+  std::vector<SurfacePoint> sample_boundary(int n, int resolution, uint64_t seed = 1) const;
 
   const BoundingSphere& sphere() const { return sphere_; }
   int max_label() const { return max_label_; }

@@ -145,6 +145,43 @@ TEST(InitialPoints, Deterministic) {
   }
 }
 
+TEST(InitialPoints, TheSeedShiftsTheGrid) {
+  // Seed 1 (the default) keeps the unshifted grid; other seeds shift it by a
+  // fraction of a cell, one cell longer so that it still covers the box.
+  EXPECT_EQ(LabeledDomain::grid_offset(1), (Vec3{0, 0, 0}));
+  for (const uint64_t seed : {0, 2, 3, 99}) {
+    const Vec3 o = LabeledDomain::grid_offset(seed);
+    EXPECT_EQ(o, LabeledDomain::grid_offset(seed));
+    EXPECT_NE(o, LabeledDomain::grid_offset(1));
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(o[a], 0.0);
+      EXPECT_LT(o[a], 1.0);
+    }
+  }
+  auto d = balls_domain();
+  const auto& labeled = dynamic_cast<const LabeledDomain&>(*d);
+  const SamplingGrid g = labeled.sampling_grid(64, 2);
+  EXPECT_EQ(g.cells[0], 65);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LE(g.origin[a], labeled.bbox().min[a]);
+    EXPECT_GE(g.origin[a] + g.cells[a] * g.spacing[a], labeled.bbox().max[a]);
+  }
+  // Another seed, another sample, still on every ball; the same seed, the
+  // same sample.
+  const auto a = d->initial_points(20, 2), b = d->initial_points(20, 2),
+             c = d->initial_points(20, 1);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].point, b[i].point);
+  EXPECT_FALSE(a.size() == c.size() && std::equal(a.begin(), a.end(), c.begin(),
+                                                  [](const SurfacePoint& x, const SurfacePoint& y) {
+                                                    return x.point == y.point;
+                                                  }));
+  std::set<int> balls;
+  for (const SurfacePoint& s : a) balls.insert(ball_of(s.point, d->error_bound()));
+  EXPECT_EQ(balls.size(), kBalls.size());
+  EXPECT_EQ(balls.count(-1), 0u);
+}
+
 TEST(InitialPoints, MultiDomainPatches) {
   // Nested spheres: both patches get points, each on its own sphere.
   auto d = make_multi_domain({[](const Vec3& p) { return squared_norm(p) - 0.25; },
