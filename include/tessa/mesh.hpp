@@ -66,6 +66,10 @@ struct RefinementStats {
   // Curve edges of an input mesh (refine_mesh, the standalone optimizers) that
   // are no edge of the triangulation of its vertices: not kept.
   size_t input_edges_dropped = 0;
+  // Seeds placed where the complex did not see a part of the domain (a
+  // boundary component without facets, found by its sample points: each seed
+  // is four volume vertices around a point of the unseen subdomain).
+  size_t unseen_part_seeds = 0;
   // Queries that reached the domain oracle (initial sampling excluded).
   uint64_t subdomain_queries = 0, intersect_queries = 0;
 };

@@ -7,11 +7,24 @@
 
 #include "geometry/constructions.hpp"
 #include "mesher/manifold.hpp"
+#include "mesher/unseen.hpp"
 
 namespace tessa::mesher {
 
 using triangulation::InsertStatus;
 using triangulation::kFacet;
+
+namespace {
+
+// Rounds of seeds for unseen parts of the domain: each seeds every orphan
+// surface vertex but those next to one seeded in it, so a handful is the
+// most a domain needs. Seeding stops when a round leaves as many orphans as
+// the one before: the orphans are then no unseen component that a seed
+// brings in, but a feature thinner than the criteria resolve (a shell
+// thinner than the facet distance), where more seeds only add vertices.
+constexpr int kSeedingRounds = 8;
+
+}  // namespace
 
 Refiner::Refiner(MeshComplex& complex, const MeshCriteria& criteria, const MeshOptions& options)
     : c_(complex),
@@ -195,44 +208,59 @@ bool Refiner::stop_requested(StopReason& why) {
 StopReason Refiner::refine(RefinementStats& stats) {
   queue_all();
   StopReason why = StopReason::done;
-  for (int pass = 0;; ++pass) {
-    while (true) {
-      if (stop_requested(why)) return why;
-      if (!facet_queue_.empty()) {
-        const RefineEntry e = facet_queue_.pop();
-        const FacetSlot slot = FacetSlot::from_packed(e.id);
+  size_t orphans_before = SIZE_MAX;
+  for (int seeding = 0;; ++seeding) {
+    for (int pass = 0;; ++pass) {
+      while (true) {
+        if (stop_requested(why)) return why;
+        if (!facet_queue_.empty()) {
+          const RefineEntry e = facet_queue_.pop();
+          const FacetSlot slot = FacetSlot::from_packed(e.id);
+          const TetId t = slot.tet();
+          const int f = slot.facet();
+          if (!tri_.is_tet(t) || c_.version(t) != e.version || !c_.in_complex(t, f)) continue;
+          const FacetInfo info = c_.facet(t, f);
+          double priority;
+          if (!e.forced && !facet_is_bad(t, f, info, priority)) continue;
+          refine_facet(t, info, stats);
+          continue;
+        }
+        if (!cell_queue_.empty()) {
+          const RefineEntry e = cell_queue_.pop();
+          const TetId t = e.id;
+          if (!tri_.is_tet(t) || c_.version(t) != e.version || c_.label(t) <= 0) continue;
+          refine_cell(t, stats);
+          continue;
+        }
+        break;
+      }
+      if (options_.manifold == Manifold::non_manifold || pass >= 64) break;
+      // The facets around non-manifold edges and vertices (and boundary edges,
+      // for a closed surface) are refined, as long as that finds any.
+      size_t queued = 0;
+      for (const FacetSlot slot : non_manifold_facets(c_, options_.manifold)) {
         const TetId t = slot.tet();
-        const int f = slot.facet();
-        if (!tri_.is_tet(t) || c_.version(t) != e.version || !c_.in_complex(t, f)) continue;
-        const FacetInfo info = c_.facet(t, f);
-        double priority;
-        if (!e.forced && !facet_is_bad(t, f, info, priority)) continue;
-        refine_facet(t, info, stats);
-        continue;
+        const FacetInfo& info = c_.facet(t, slot.facet());
+        const VertexId a = tri_.vertex(t, kFacet[slot.facet()][0]);
+        const double r2 = geometry::power_radius2(info.center, tri_.point(a), tri_.weight(a));
+        if (std::sqrt(r2) <= facet_test_.min_size()) continue;
+        facet_queue_.push({r2, slot.packed, c_.version(t), true});
+        ++queued;
       }
-      if (!cell_queue_.empty()) {
-        const RefineEntry e = cell_queue_.pop();
-        const TetId t = e.id;
-        if (!tri_.is_tet(t) || c_.version(t) != e.version || c_.label(t) <= 0) continue;
-        refine_cell(t, stats);
-        continue;
-      }
-      break;
+      if (queued == 0) break;
     }
-    if (options_.manifold == Manifold::non_manifold || pass >= 64) break;
-    // The facets around non-manifold edges and vertices (and boundary edges,
-    // for a closed surface) are refined, as long as that finds any.
-    size_t queued = 0;
-    for (const FacetSlot slot : non_manifold_facets(c_, options_.manifold)) {
-      const TetId t = slot.tet();
-      const FacetInfo& info = c_.facet(t, slot.facet());
-      const VertexId a = tri_.vertex(t, kFacet[slot.facet()][0]);
-      const double r2 = geometry::power_radius2(info.center, tri_.point(a), tri_.weight(a));
-      if (std::sqrt(r2) <= facet_test_.min_size()) continue;
-      facet_queue_.push({r2, slot.packed, c_.version(t), true});
-      ++queued;
-    }
-    if (queued == 0) break;
+    // Nothing left to refine: the parts of the domain that the complex does
+    // not see (surface vertices of no facet show where) get seeds, and
+    // refinement goes on from their facets (unseen.hpp).
+    if (seeding >= kSeedingRounds) break;
+    const std::vector<VertexId> orphans = orphan_surface_vertices(c_);
+    if (orphans.empty() || orphans.size() >= orphans_before) break;
+    orphans_before = orphans.size();
+    delta_.clear();
+    const size_t seeds = seed_unseen_parts(c_, ctx_, orphans, delta_);
+    if (seeds == 0) break;
+    stats.unseen_part_seeds += seeds;
+    queue(delta_);
   }
   return why;
 }
