@@ -103,6 +103,10 @@ class Domain {
   // has no boundary at that resolution (it is empty, or smaller than the
   // sampling): the mesher reports it as DomainError.
   virtual std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const = 0;
+  // The finest spacing of the sampling behind initial_points: parts of the
+  // domain much smaller than it may be missed. 0 when the domain has no such
+  // scale; the mesher quotes it when the sample is empty or flat.
+  virtual double sampling_resolution() const { return 0.0; }
 
   // The pair of subdomains a patch separates (first < second; 0 = outside);
   // {0, 0} for an index that is no patch of this domain. Patch indices are

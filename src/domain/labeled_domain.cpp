@@ -276,6 +276,10 @@ std::vector<SurfacePoint> LabeledDomain::initial_points(int n, uint64_t seed) co
   return points;
 }
 
+double LabeledDomain::sampling_resolution() const {
+  return 2.0 * sphere_.radius / kFineResolution;
+}
+
 namespace {
 
 // splitmix64 (Steele, Lea and Flood 2014): a well-mixed 64-bit value from any

@@ -73,6 +73,8 @@ class LabeledDomain final : public Domain {
   // radius). Crossings are found between differing labels only.
   bool crossings_follow_labels() const override { return true; }
   std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const override;
+  // The cell of the 128 grid: 2 radius / 128.
+  double sampling_resolution() const override;
   std::pair<int, int> patch_sides(int patch) const override;
   double error_bound() const override { return error_bound_; }
 

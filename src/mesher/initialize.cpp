@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tessa/error.hpp"
+#include "util/format.hpp"
 
 namespace tessa::mesher {
 
@@ -16,15 +17,41 @@ namespace {
 // Enough points for the first complex to see every boundary component; the
 // domain adds a few per component (Domain::initial_points).
 constexpr int kInitialPoints = 24;
+// When those are flat (a domain hardly larger than its sampling, whose few
+// crossings the domain thinned to fewer than four points off a plane): ask
+// for so many that the sample keeps every crossing it found.
+constexpr int kAllPoints = 1 << 14;
+
+bool spans_space(const std::vector<SurfacePoint>& pts, uint64_t seed) {
+  std::vector<Vec3> xyz;
+  xyz.reserve(pts.size());
+  for (const auto& s : pts) xyz.push_back(s.point);
+  Triangulation scratch;
+  triangulation::Context ctx;
+  scratch.insert_bulk(ctx, xyz, {}, seed);
+  return scratch.dimension() == 3;
+}
+
+// The sampling's cell, for the messages ("" when the domain has none).
+std::string cells_of(const Domain& domain) {
+  const double h = domain.sampling_resolution();
+  return h > 0 ? util::format_number(h) : "";
+}
 
 }  // namespace
 
 void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats) {
-  const std::vector<SurfacePoint> pts = complex.domain().initial_points(kInitialPoints, seed);
+  const Domain& domain = complex.domain();
+  std::vector<SurfacePoint> pts = domain.initial_points(kInitialPoints, seed);
+  const std::string cell = cells_of(domain);
   if (pts.empty())
     throw DomainError(
         "the domain is empty: no boundary point was found in its bounding box (check the "
-        "function's sign: it must be negative inside)");
+        "function's sign: it must be negative inside)" +
+        (cell.empty() ? std::string()
+                      : ", or all its parts are smaller than the sampling grid's cells of " + cell +
+                            " (a smaller bounding sphere resolves them)"));
+  if (!spans_space(pts, seed)) pts = domain.initial_points(kAllPoints, seed);
   std::vector<Vec3> xyz;
   xyz.reserve(pts.size());
   for (const auto& s : pts) xyz.push_back(s.point);
@@ -32,7 +59,14 @@ void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats
   triangulation::Context ctx;
   const auto ids = tri.insert_bulk(ctx, xyz, {}, seed);
   if (tri.dimension() < 3)
-    throw DomainError("the domain's boundary points are all coplanar: cannot start meshing");
+    throw DomainError("the domain's boundary was found at only " + std::to_string(pts.size()) +
+                      (pts.size() == 1  ? " point: "
+                       : pts.size() < 4 ? " points: "
+                                        : " points, all coplanar: ") +
+                      (cell.empty()
+                           ? std::string("the domain is smaller than its sampling resolves")
+                           : "the domain is hardly larger than the sampling grid's cells of " +
+                                 cell + " (a smaller bounding sphere resolves it)"));
   stats.initial_points += pts.size();
   stats.initial_points_merged += pts.size() - tri.number_of_vertices();
   for (size_t i = 0; i < ids.size(); ++i)

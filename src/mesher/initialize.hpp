@@ -12,9 +12,10 @@
 namespace tessa::mesher {
 
 // Inserts the domain's initial boundary points (surface vertices on their
-// patch) and computes the complex. Throws DomainError when the domain
-// yields no point (empty, or smaller than its sampling) or only coplanar
-// ones.
+// patch) and computes the complex. When they span no tetrahedron, asks for
+// every point the domain's sample has. Throws DomainError, quoting the
+// domain's sampling resolution, when the domain yields no point (empty, or
+// smaller than its sampling) or only coplanar ones.
 void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats);
 
 // How an existing mesh's weights are taken: kept (the optimizers resume a

@@ -15,6 +15,7 @@
 #include "pipeline/checks.hpp"
 #include "tessa/error.hpp"
 #include "tessa/tessa.hpp"
+#include "util/format.hpp"
 
 namespace tessa {
 
@@ -127,6 +128,17 @@ Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& 
 
   Mesh mesh;
   timed(times.extract, [&] { mesh = complex->extract(); });
+  // Refinement ends "done" on an empty complex when no tetrahedron of the
+  // first triangulation had its circumcentre inside (a part thinner than
+  // its sample) and none was seen later: an error, never an empty mesh.
+  if (why == StopReason::done && mesh.tetrahedra.empty()) {
+    const double h = domain.sampling_resolution();
+    throw DomainError(
+        "no tetrahedron of the mesh is inside the domain: its parts are thinner than its "
+        "boundary sample resolves" +
+        (h > 0 ? " (the sampling grid's cells are " + util::format_number(h) + ")"
+               : std::string()));
+  }
   mesh.stop_reason = why;
   mesh.refinement = stats;
   if (start) mesh.optimization = start->optimization;
