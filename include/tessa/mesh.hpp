@@ -70,6 +70,12 @@ struct RefinementStats {
   // boundary component without facets, found by its sample points: each seed
   // is four volume vertices around a point of the unseen subdomain).
   size_t unseen_part_seeds = 0;
+  // Surface vertices that were a vertex of no facet when refinement ended
+  // (after the seeds): a part of the domain thinner than the criteria
+  // resolve (a shell thinner than the facet distance), meshed in pieces or
+  // not at all. 0 for a mesh that resolves its domain; finer criteria
+  // resolve the part.
+  size_t unseen_vertices = 0;
   // Queries that reached the domain oracle (initial sampling excluded).
   uint64_t subdomain_queries = 0, intersect_queries = 0;
 };

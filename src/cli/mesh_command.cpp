@@ -63,6 +63,7 @@ int run_mesh(const MeshArgs& a) {
   write_mesh(a.output, mesh);
   print_stopped_early(mesh);
   print_refinement_losses(mesh);
+  print_unseen_parts(mesh);
   print_optimizer_reports(mesh);
   print_summary(mesh, a.output, a.stats, /*refined=*/true);
   return 0;

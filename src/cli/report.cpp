@@ -58,6 +58,16 @@ void print_refinement_losses(const Mesh& mesh) {
                r.hidden_vertices);
 }
 
+void print_unseen_parts(const Mesh& mesh) {
+  const size_t n = mesh.refinement.unseen_vertices;
+  if (n == 0) return;
+  std::fprintf(stderr,
+               "tessa: refinement: %zu surface vertices are on no surface triangle: a part of "
+               "the domain thinner than the criteria resolve is meshed in pieces or not at all "
+               "(a smaller --facet-size and --facet-distance resolve it)\n",
+               n);
+}
+
 void print_optimizer_reports(const Mesh& mesh) {
   for (const OptimizerReport& r : mesh.optimization) {
     const bool smoother = r.name == "odt" || r.name == "lloyd";

@@ -28,6 +28,9 @@ void print_stopped_early(const Mesh& mesh);
 // One line on stderr when refinement could not insert some of its points or
 // an insertion hid vertices (mesh.refinement; --stats has every count).
 void print_refinement_losses(const Mesh& mesh);
+// One line on stderr when surface vertices ended on no surface triangle (a
+// part thinner than the criteria resolve).
+void print_unseen_parts(const Mesh& mesh);
 
 // One line on stderr per optimizer that ran.
 void print_optimizer_reports(const Mesh& mesh);

@@ -276,6 +276,7 @@ std::string stats_json(const Mesh& mesh) {
                                    {"weights_reset", r.weights_reset},
                                    {"input_edges_dropped", r.input_edges_dropped},
                                    {"unseen_part_seeds", r.unseen_part_seeds},
+                                   {"unseen_vertices", r.unseen_vertices},
                                    {"subdomain_queries", r.subdomain_queries},
                                    {"intersect_queries", r.intersect_queries}})
       .reports("optimizers", mesh.optimization)

@@ -252,9 +252,9 @@ StopReason Refiner::refine(RefinementStats& stats) {
     // Nothing left to refine: the parts of the domain that the complex does
     // not see (surface vertices of no facet show where) get seeds, and
     // refinement goes on from their facets (unseen.hpp).
-    if (seeding >= kSeedingRounds) break;
     const std::vector<VertexId> orphans = orphan_surface_vertices(c_);
-    if (orphans.empty() || orphans.size() >= orphans_before) break;
+    stats.unseen_vertices = orphans.size();
+    if (orphans.empty() || seeding >= kSeedingRounds || orphans.size() >= orphans_before) break;
     orphans_before = orphans.size();
     delta_.clear();
     const size_t seeds = seed_unseen_parts(c_, ctx_, orphans, delta_);

@@ -119,6 +119,25 @@ TEST(ImplicitInit, DomainBelowTheSamplingSaysWhy) {
   }
 }
 
+// A shell 0.005 thick, far below the facet distance asked for: no mesh of
+// these criteria resolves it. The run says so (surface vertices on no
+// surface triangle) rather than passing its pieces off as a mesh.
+TEST(ImplicitInit, PartThinnerThanTheCriteriaIsReported) {
+  const auto shell = make_multi_domain(
+      {[](const Vec3& p) { return dot(p, p) - 1; }, [](const Vec3& p) { return dot(p, p) - 0.99; }},
+      {{0, 0, 0}, 2.0}, {"-+"});
+  MeshCriteria c = default_criteria(*shell);
+  c.facet.size = c.cell.size = 0.4;
+  c.facet.distance = 0.05;
+  const Mesh m = make_mesh(*shell, c, no_optimization());
+  EXPECT_GT(m.refinement.unseen_vertices, 0u);
+  // The default sphere resolves its domain: nothing to report.
+  const auto ball =
+      make_implicit_domain([](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2.0});
+  EXPECT_EQ(make_mesh(*ball, default_criteria(*ball), no_optimization()).refinement.unseen_vertices,
+            0u);
+}
+
 // The seed shifts the sampling grid: other seeds give other meshes, the same
 // seed the same mesh (ordered arrays, byte for byte).
 TEST(ImplicitInit, SeedChangesTheMeshDeterministically) {
