@@ -16,8 +16,9 @@ is 0.05), in three variants:
     s-only   the facet size alone (no distance, no cell size), as in the
              issue's reports (`--shape torus_sphere --facet-size 0.1`)
 
-and for each seed (--seed; it changes the optimizers' random choices, not
-the refined mesh). Then it prints the share of runs whose final
+and for each seed (--seed: it shifts the implicit domains' sampling grid,
+seed 1 keeping the unshifted one, so the refined mesh changes too, and it
+drives the optimizers' random choices; docs/implicit.md). Then it prints the share of runs whose final
 minimum dihedral angle reaches the bound (the perturber's, 15 by default;
 `--stats`'s dihedral_min, measured by the careful formula, with 1e-6 degree
 of slack for the optimizers' fast one), the worst final minimum, and the
