@@ -255,10 +255,9 @@ struct Clustered {
 
 // Crossing grid edges, in increasing order of their id 3 * v + axis, and
 // their clusters: crossings of the same patch on the edges of one cell
-// belong together when the cell joins their ends on the larger label's
-// side; edges are shared by neighbouring cells, so a cluster follows a
-// connected patch component across the grid. Clusters are numbered in order
-// of their first crossing.
+// belong together; edges are shared by neighbouring cells, so a cluster
+// follows a connected patch component across the grid. Clusters are
+// numbered in order of their first crossing.
 Clustered cluster_edges(const Lattice& grid, std::span<const int> labels,
                         const std::function<int(int, int)>& patch) {
   Clustered out;
@@ -292,47 +291,26 @@ Clustered cluster_edges(const Lattice& grid, std::span<const int> labels,
     for (int j = 0; j < grid.cells(1); ++j) {
       for (int i = 0; i < grid.cells(0); ++i) {
         const std::uint32_t v0 = grid.id(i, j, k);
-        // Corner c is v0 + (c & 1) x + (c & 2) y + (c & 4) z.
-        std::uint32_t corner[8];
-        int label[8];
         bool uniform = true;
-        for (int c = 0; c < 8; ++c) {
-          corner[c] =
+        for (int c = 1; c < 8 && uniform; ++c) {
+          const std::uint32_t corner =
               v0 + (c & 1 ? stride[0] : 0) + (c & 2 ? stride[1] : 0) + (c & 4 ? stride[2] : 0);
-          label[c] = labels[corner[c]];
-          uniform = uniform && label[c] == label[0];
+          uniform = labels[corner] == labels[v0];
         }
         if (uniform) continue;
-        // The corners' groups: joined along the cell's edges whose ends have
-        // one label (the cell's pieces of each subdomain, as far as its
-        // corners tell them apart).
-        int group[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-        const auto root = [&group](int c) {
-          while (group[c] != c) c = group[c];
-          return c;
-        };
-        for (int c = 0; c < 8; ++c)
-          for (const int bit : {1, 2, 4})
-            if (!(c & bit) && label[c] == label[c | bit]) {
-              const int a = root(c), b = root(c | bit);
-              group[std::max(a, b)] = std::min(a, b);
-            }
-        // Crossings of one patch whose ends on the larger label's side are in
-        // one group belong together: two balls that share a cell, but no
-        // edge, stay apart.
         std::uint32_t found[12];
-        int side[12];
         int count = 0;
-        for (int c = 0; c < 8; ++c)
-          for (int axis = 0; axis < 3; ++axis) {
-            const int bit = 1 << axis, d = c | bit;
-            if ((c & bit) || label[c] == label[d]) continue;
-            found[count] = crossing_of(corner[c], axis);
-            side[count++] = root(label[c] > label[d] ? c : d);
+        for (int axis = 0; axis < 3; ++axis) {
+          const std::uint32_t s1 = stride[(axis + 1) % 3], s2 = stride[(axis + 2) % 3];
+          for (const std::uint32_t start : {v0, v0 + s1, v0 + s2, v0 + s1 + s2}) {
+            if (labels[start] != labels[start + stride[axis]]) {
+              found[count++] = crossing_of(start, axis);
+            }
           }
+        }
         for (int a = 0; a < count; ++a) {
           for (int b = a + 1; b < count; ++b) {
-            if (side[a] == side[b] && crossings[found[a]].patch == crossings[found[b]].patch) {
+            if (crossings[found[a]].patch == crossings[found[b]].patch) {
               sets.unite(found[a], found[b]);
             }
           }

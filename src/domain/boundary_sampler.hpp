@@ -53,11 +53,9 @@ struct BoundaryQueries {
 // (n < 0 counts as 0). A crossing is a grid edge whose end labels differ (or,
 // for a small cluster, a cell diagonal, see below). The sampler guarantees:
 //  - clusters: two crossings of one patch on edges of a common cell are in
-//    one cluster when their ends on the larger label's side are joined
-//    through that cell's edges whose ends both carry that label, so a
-//    cluster follows a connected component of a patch as far as the grid
-//    resolves it (two small balls that share a cell but no grid edge stay
-//    apart), and every component that a grid edge crosses has one;
+//    one cluster, so a cluster follows a connected component of a patch as
+//    far as the grid resolves it, and every component that a grid edge
+//    crosses has one;
 //  - spread: min(n, crossings) of them over the whole boundary, one per
 //    (cluster, block) of a coarser grid of blocks, of a size found by
 //    bisection (at least n occupied, fewer at one half-cell more), thinned

@@ -191,30 +191,6 @@ TEST(BoundarySampler, ComponentWithinACellGetsItsDiagonals) {
   for (const SurfacePoint& s : points) EXPECT_EQ(box_of(boxes, s.point), 0);
 }
 
-TEST(BoundarySampler, BoxesSharingACellButNoEdgeAreSeparateClusters) {
-  // Nine boxes around the grid points (k, k, k) / 8, 0.025 apart: each
-  // consecutive pair has two opposite corners of one cell, and no grid edge
-  // joins them. The sampler used to join crossings of a patch anywhere in a
-  // cell, so the nine were one cluster and the few points it gets missed
-  // some; each is its own cluster, and gets its points.
-  std::vector<Box> boxes;
-  for (int k = -4; k <= 4; ++k) {
-    const double c = 0.125 * k;
-    boxes.push_back({{c - 0.05, c - 0.05, c - 0.05}, {c + 0.05, c + 0.05, c + 0.05}, 1});
-  }
-  const LabelingFunction label = boxes_label(boxes);
-  const auto points = sample_grid_boundary(cube_grid(), label, queries_for(label), 0);
-  std::set<int> first, all;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const int b = box_of(boxes, points[i].point);
-    ASSERT_GE(b, 0);
-    if (i < boxes.size()) first.insert(b);
-    all.insert(b);
-  }
-  EXPECT_EQ(first.size(), boxes.size());  // one point per cluster first
-  EXPECT_EQ(all.size(), boxes.size());
-}
-
 TEST(BoundarySampler, AnisotropicGrid) {
   // Cells of 0.25 x 0.5 x 1 over [0, 2] x [0, 4] x [0, 8].
   const SamplingGrid grid{{0, 0, 0}, {0.25, 0.5, 1.0}, {8, 8, 8}};
