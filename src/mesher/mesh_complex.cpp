@@ -266,8 +266,10 @@ void MeshComplex::update(std::span<const TetId> removed, std::span<const TetId> 
 triangulation::InsertResult MeshComplex::insert(triangulation::Context& ctx, const Vec3& p,
                                                 double w, int dimension, int index, TetId hint,
                                                 ComplexDelta* delta,
-                                                const Triangulation::CavityFilter* accept) {
-  const auto r = accept ? tri_.insert(ctx, p, w, hint, *accept) : tri_.insert(ctx, p, w, hint);
+                                                const Triangulation::CavityFilter* accept,
+                                                Triangulation::Hiding hiding) {
+  const auto r =
+      tri_.insert(ctx, p, w, hint, accept ? *accept : Triangulation::CavityFilter(), hiding);
   if (r.status != triangulation::InsertStatus::inserted) return r;
   set_vertex(r.vertex, dimension, index);
   update(ctx.removed(), ctx.created(), delta);

@@ -174,12 +174,14 @@ class MeshComplex {
   // --- building and updating ------------------------------------------------
   // Inserts (p, w) as a vertex on the feature of dimension `dimension` and
   // index `index`, the search starting at `hint` (Triangulation::insert
-  // through `ctx`, with its cavity filter when given), then updates the
-  // complex from ctx's lists; `delta` gets what came in. Returns what the
-  // triangulation did (a point that is not inserted changes nothing).
+  // through `ctx`, with its cavity filter when given, and refusing to hide
+  // vertices with Hiding::refuse), then updates the complex from ctx's
+  // lists; `delta` gets what came in. Returns what the triangulation did (a
+  // point that is not inserted changes nothing).
   triangulation::InsertResult insert(triangulation::Context& ctx, const Vec3& p, double w,
                                      int dimension, int index, TetId hint, ComplexDelta* delta,
-                                     const Triangulation::CavityFilter* accept = nullptr);
+                                     const Triangulation::CavityFilter* accept = nullptr,
+                                     Triangulation::Hiding hiding = Triangulation::Hiding::allow);
   // Recomputes every label and every facet. With `delta`, every cell and
   // every facet of the complex is listed in it.
   void rebuild(ComplexDelta* delta = nullptr);

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "geometry/constructions.hpp"
+#include "mesher/unseen.hpp"
 #include "tessa/error.hpp"
 
 namespace tessa::optimize {
@@ -52,16 +53,10 @@ double fast_min_dihedral(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 Mover::Mover(mesher::MeshComplex& complex)
     : c_(complex), tri_(complex.mutable_triangulation()), domain_(complex.domain()) {
   c_.set_oracle_cache(std::make_unique<mesher::OracleCache>());
-  std::vector<uint8_t> has_facet(tri_.vertex_capacity(), 0);
-  c_.for_each_facet([&](TetId t, int f, const mesher::FacetInfo&) {
-    for (int k = 0; k < 3; ++k) has_facet[tri_.vertex(t, kFacet[f][k])] = 1;
-  });
+  const std::vector<VertexId> facetless = mesher::orphan_surface_vertices(c_);
   facetless_.assign(tri_.vertex_capacity(), 0);
-  for (VertexId v = 0; v < tri_.vertex_capacity(); ++v)
-    if (tri_.is_active(v) && c_.vertex_dimension(v) <= 2 && !has_facet[v]) {
-      facetless_[v] = 1;
-      ++facetless_count_;
-    }
+  for (VertexId v : facetless) facetless_[v] = 1;
+  facetless_count_ = facetless.size();
 }
 
 Mover::~Mover() {
@@ -240,7 +235,7 @@ std::optional<Vec3> Mover::project(VertexId v, const Vec3& p, const Vec3& n, dou
 bool Mover::apply(VertexId v, const Vec3& p, double w) {
   // With weights a move may hide a vertex (the moved one, or one it comes
   // close to): such a move is refused, the triangulation unchanged.
-  const auto status = tri_.move(ctx_, v, p, w, triangulation::Triangulation::MoveHiding::refuse);
+  const auto status = tri_.move(ctx_, v, p, w, triangulation::Triangulation::Hiding::refuse);
   if (status == triangulation::InsertStatus::rejected) return false;
   forget_stars();
   if (status != triangulation::InsertStatus::inserted)
@@ -375,35 +370,14 @@ bool Mover::try_insert(const Vec3& p, int subdomain, TetId hint) {
   ++attempts_;
   if (domain_.subdomain(p) != subdomain) return false;
   double replaced_min = 180;
-  // Every vertex of the cavity must stay on its boundary: one inside would
-  // be hidden by the new vertex (weights), which its removal could not undo.
   const triangulation::Triangulation::CavityFilter accept = [&](std::span<const TetId> cavity) {
-    scratch_.assign(cavity.begin(), cavity.end());
-    std::sort(scratch_.begin(), scratch_.end());
-    old_vertices_.clear();
-    for (TetId t : cavity) {
+    for (TetId t : cavity)
       if (!tri_.is_infinite(t) && in_mesh(t)) replaced_min = std::min(replaced_min, angle(t));
-      for (int i = 0; i < 4; ++i) old_vertices_.push_back(tri_.vertex(t, i));
-    }
-    std::sort(old_vertices_.begin(), old_vertices_.end());
-    old_vertices_.erase(std::unique(old_vertices_.begin(), old_vertices_.end()),
-                        old_vertices_.end());
-    for (VertexId u : old_vertices_) {
-      if (u == triangulation::kGhost) continue;
-      bool on_boundary = false;
-      for (TetId t : cavity) {
-        const int iu = tri_.index_of(t, u);
-        if (iu < 0) continue;
-        for (int f = 0; f < 4 && !on_boundary; ++f)
-          on_boundary =
-              f != iu && !std::binary_search(scratch_.begin(), scratch_.end(), tri_.neighbor(t, f));
-        if (on_boundary) break;
-      }
-      if (!on_boundary) return false;
-    }
     return true;
   };
-  const auto r = c_.insert(ctx_, p, 0.0, 3, subdomain, hint, nullptr, &accept);
+  // A hidden vertex would not come back with the new vertex's removal.
+  const auto r = c_.insert(ctx_, p, 0.0, 3, subdomain, hint, nullptr, &accept,
+                           triangulation::Triangulation::Hiding::refuse);
   forget_stars();
   if (r.status != triangulation::InsertStatus::inserted) {
     ++undone_;

@@ -55,7 +55,7 @@ InsertResult Triangulation::insert(Context& ctx, const Vec3& p, double w, TetId 
 }
 
 InsertResult Triangulation::insert(Context& ctx, const Vec3& p, double w, TetId hint,
-                                   const CavityFilter& accept) {
+                                   const CavityFilter& accept, Hiding hiding) {
   State& S = begin(ctx);
   check_input(p, w, points_.size());
   const VertexId v = new_vertex(p, w);
@@ -67,7 +67,9 @@ InsertResult Triangulation::insert(Context& ctx, const Vec3& p, double w, TetId 
     if (vstate_[v] == VertexState::active) return {v, InsertStatus::inserted, 0};
     return {kNoVertex, InsertStatus::hidden, 0};
   }
+  S.refuse_hiding = hiding == Hiding::refuse;
   InsertResult r = insert_vertex(S, v, hint, accept ? &accept : nullptr);
+  S.refuse_hiding = false;
   if (r.status != InsertStatus::inserted) {
     // Not stored: give the id back (it is the last one).
     points_.pop_back();

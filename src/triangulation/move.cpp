@@ -16,8 +16,7 @@ namespace tessa::triangulation {
 
 using geometry::orient3d;
 
-InsertStatus Triangulation::move(Context& ctx, VertexId v, const Vec3& p, double w,
-                                 MoveHiding hiding) {
+InsertStatus Triangulation::move(Context& ctx, VertexId v, const Vec3& p, double w, Hiding hiding) {
   if (!is_active(v))
     throw InputError("triangulation: cannot move vertex " + std::to_string(v) +
                      ": it is not a vertex of the triangulation");
@@ -69,11 +68,11 @@ InsertStatus Triangulation::move(Context& ctx, VertexId v, const Vec3& p, double
   vstate_[v] = VertexState::pending;
   const TetId hint = S.start;
   S.journal_insert = true;
-  S.refuse_hiding = hiding == MoveHiding::refuse;
+  S.refuse_hiding = hiding == Hiding::refuse;
   const InsertResult r = insert_vertex(S, v, hint);
   S.journal_insert = false;
   S.refuse_hiding = false;
-  if (hiding == MoveHiding::refuse && r.status != InsertStatus::inserted) {
+  if (hiding == Hiding::refuse && r.status != InsertStatus::inserted) {
     restore_removed(S, v);
     return InsertStatus::rejected;
   }

@@ -101,7 +101,7 @@ enum class InsertStatus : uint8_t {
   duplicate,  // same position as an existing vertex with at least the same weight:
               // the result's vertex is that existing vertex
   hidden,     // hidden by the existing vertices: not stored
-  rejected,   // refused (by the caller's cavity filter, or a move with MoveHiding::refuse
+  rejected,   // refused (by the caller's cavity filter, or an insertion or move with Hiding::refuse
               // that would hide a vertex): nothing changed
 };
 
@@ -227,10 +227,14 @@ class Triangulation {
   // Same, but `accept` first sees the conflict zone (the tetrahedra the
   // insertion would delete) and may refuse it: the mesher refines an
   // encroached surface facet instead of inserting a cell's circumcentre, and
-  // so computes the zone once instead of twice.
+  // so computes the zone once instead of twice. With Hiding::refuse an
+  // insertion that would hide existing vertices (weights) is refused as
+  // well, before anything changes: removing the new vertex could not bring
+  // them back. A refusal returns rejected.
   using CavityFilter = std::function<bool(std::span<const TetId> cavity)>;
+  enum class Hiding { allow, refuse };
   InsertResult insert(Context& ctx, const Vec3& p, double weight, TetId hint,
-                      const CavityFilter& accept);
+                      const CavityFilter& accept, Hiding hiding = Hiding::allow);
 
   // Inserts many points in a spatially coherent order (BRIO rounds, each sorted
   // along a Hilbert curve). `weights` is empty (all zero) or one per point.
@@ -265,13 +269,12 @@ class Triangulation {
   // reused). Moving a vertex back restores the same triangulation
   // (uniqueness), possibly with other tetrahedron ids.
   //
-  // With MoveHiding::refuse a move that would leave v hidden or a duplicate,
+  // With Hiding::refuse a move that would leave v hidden or a duplicate,
   // or hide other vertices (possible with weights only), is refused instead:
   // it returns rejected, leaves the triangulation as it was, tetrahedron ids
   // included, and empties both lists.
-  enum class MoveHiding { allow, refuse };
   InsertStatus move(Context& ctx, VertexId v, const Vec3& p, double weight,
-                    MoveHiding hiding = MoveHiding::allow);
+                    Hiding hiding = Hiding::allow);
   InsertStatus move(Context& ctx, VertexId v, const Vec3& p) { return move(ctx, v, p, weight(v)); }
   // Undoes ctx's last operation, which must be a move that returned inserted
   // and the triangulation's last change: the same triangulation as before it

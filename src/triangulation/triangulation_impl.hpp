@@ -121,7 +121,8 @@ struct Context::State {
   double journal_w = 0;
   bool journal_valid = false, journal_insert = false;
   uint64_t journal_generation = 0, journal_change = 0;
-  // A move's insertion step refuses to hide vertices (MoveHiding::refuse).
+  // The insertion (or a move's insertion step) refuses to hide vertices
+  // (Hiding::refuse).
   bool refuse_hiding = false;
   // A restored facet by its sorted vertex ids; FacetSlot(journal index, facet).
   struct JournalFacet {

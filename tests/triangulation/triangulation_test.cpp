@@ -453,15 +453,15 @@ TEST(Triangulation, RefusedHidingMovesChangeNothing) {
     Triangulation t = base;
     Context ctx;  // t's own
     const VertexId heavy = heavy_v ? v : u;
-    ASSERT_EQ(t.move(ctx, heavy, t.point(heavy), 0.3 * shortest2(heavy),
-                     Triangulation::MoveHiding::refuse),
-              InsertStatus::inserted);
+    ASSERT_EQ(
+        t.move(ctx, heavy, t.point(heavy), 0.3 * shortest2(heavy), Triangulation::Hiding::refuse),
+        InsertStatus::inserted);
     ASSERT_TRUE(t.is_active(u) && t.is_active(v));
     const Vec3 p = t.point(u) + 1e-3 * (t.point(v) - t.point(u));
     const double w = t.weight(v);
     const auto slots = slots_of(t);
     const size_t n = t.number_of_vertices(), tets = t.number_of_tets();
-    ASSERT_EQ(t.move(ctx, v, p, w, Triangulation::MoveHiding::refuse), InsertStatus::rejected);
+    ASSERT_EQ(t.move(ctx, v, p, w, Triangulation::Hiding::refuse), InsertStatus::rejected);
     EXPECT_EQ(slots_of(t), slots);
     EXPECT_EQ(t.number_of_vertices(), n);
     EXPECT_EQ(t.number_of_tets(), tets);
@@ -475,7 +475,7 @@ TEST(Triangulation, RefusedHidingMovesChangeNothing) {
     EXPECT_THROW(t.undo_move(ctx), InternalError);  // nothing to undo
     // The triangulation goes on working: an ordinary move, and its undo.
     const Vec3 q = t.point(v) + 0.01 * (t.point(v) - t.point(u));
-    ASSERT_EQ(t.move(ctx, v, q, w, Triangulation::MoveHiding::refuse), InsertStatus::inserted);
+    ASSERT_EQ(t.move(ctx, v, q, w, Triangulation::Hiding::refuse), InsertStatus::inserted);
     t.undo_move(ctx);
     EXPECT_TRUE(t.validate().ok);
     EXPECT_EQ(tet_set(t), [&] {
@@ -499,6 +499,52 @@ TEST(Triangulation, RefusedHidingMovesChangeNothing) {
     }
     EXPECT_TRUE(t.validate().ok);
   }
+}
+
+// An insertion that would hide a vertex: with Hiding::refuse it is
+// rejected and nothing changes (the Mover relies on removing an inserted
+// vertex giving the triangulation back); allowed, the vertex is hidden.
+TEST(Triangulation, RefusedHidingInsertionsChangeNothing) {
+  const auto pts = random_cube(200, 31);
+  Triangulation t;
+  Context ctx;
+  t.insert_bulk(ctx, pts, {}, 1, Triangulation::BulkIds::input);
+  // A vertex inside the hull and its nearest neighbour.
+  VertexId u = kNoVertex;
+  double nearest2 = INFINITY;
+  for (VertexId x = 0; x < 200 && u == kNoVertex; ++x) {
+    std::vector<TetId> star;
+    t.incident_tets(ctx, x, star);
+    if (std::any_of(star.begin(), star.end(), [&](TetId c) { return t.is_infinite(c); })) continue;
+    u = x;
+    for (TetId c : star)
+      for (int i = 0; i < 4; ++i)
+        if (t.vertex(c, i) != u)
+          nearest2 = std::min(nearest2, squared_distance(t.point(u), t.point(t.vertex(c, i))));
+  }
+  ASSERT_NE(u, kNoVertex);
+  // Next to u and heavy enough to hide it.
+  const Vec3 p = t.point(u) + Vec3{1e-4, 0, 0};
+  const double w = 0.25 * nearest2;
+  const auto slots = slots_of(t);
+  const size_t n = t.number_of_vertices();
+  const auto accept_all = [](std::span<const TetId>) { return true; };
+  const auto refused = t.insert(ctx, p, w, kNoTet, accept_all, Triangulation::Hiding::refuse);
+  EXPECT_EQ(refused.status, InsertStatus::rejected);
+  EXPECT_EQ(slots_of(t), slots);
+  EXPECT_EQ(t.number_of_vertices(), n);
+  EXPECT_TRUE(t.is_active(u));
+  ASSERT_TRUE(t.validate().ok);
+  // A point that hides nothing is inserted as usual with the same option.
+  const Vec3 q = t.point(u) + 0.3 * std::sqrt(nearest2) * Vec3{0, 0, 1};
+  EXPECT_EQ(t.insert(ctx, q, 0.0, kNoTet, accept_all, Triangulation::Hiding::refuse).status,
+            InsertStatus::inserted);
+  // Allowed, the heavy point hides u.
+  const auto allowed = t.insert(ctx, p, w, kNoTet, accept_all);
+  EXPECT_EQ(allowed.status, InsertStatus::inserted);
+  EXPECT_GT(allowed.hidden_vertices, 0u);
+  EXPECT_FALSE(t.is_active(u));
+  EXPECT_TRUE(t.validate().ok);
 }
 
 TEST(Triangulation, AdjacencyQueries) {
