@@ -22,16 +22,6 @@ constexpr int kInitialPoints = 24;
 // for so many that the sample keeps every crossing it found.
 constexpr int kAllPoints = 1 << 14;
 
-bool spans_space(const std::vector<SurfacePoint>& pts, uint64_t seed) {
-  std::vector<Vec3> xyz;
-  xyz.reserve(pts.size());
-  for (const auto& s : pts) xyz.push_back(s.point);
-  Triangulation scratch;
-  triangulation::Context ctx;
-  scratch.insert_bulk(ctx, xyz, {}, seed);
-  return scratch.dimension() == 3;
-}
-
 // The sampling's cell, for the messages ("" when the domain has none).
 std::string cells_of(const Domain& domain) {
   const double h = domain.sampling_resolution();
@@ -51,13 +41,21 @@ void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats
         (cell.empty() ? std::string()
                       : ", or all its parts are smaller than the sampling grid's cells of " + cell +
                             " (a smaller bounding sphere resolves them)"));
-  if (!spans_space(pts, seed)) pts = domain.initial_points(kAllPoints, seed);
-  std::vector<Vec3> xyz;
-  xyz.reserve(pts.size());
-  for (const auto& s : pts) xyz.push_back(s.point);
   Triangulation& tri = complex.mutable_triangulation();
   triangulation::Context ctx;
-  const auto ids = tri.insert_bulk(ctx, xyz, {}, seed);
+  const auto insert_all = [&] {
+    std::vector<Vec3> xyz;
+    xyz.reserve(pts.size());
+    for (const auto& s : pts) xyz.push_back(s.point);
+    return tri.insert_bulk(ctx, xyz, {}, seed);
+  };
+  auto ids = insert_all();
+  if (tri.dimension() < 3) {
+    tri.clear();
+    ctx.reset();
+    pts = domain.initial_points(kAllPoints, seed);
+    ids = insert_all();
+  }
   if (tri.dimension() < 3)
     throw DomainError("the domain's boundary was found at only " + std::to_string(pts.size()) +
                       (pts.size() == 1  ? " point: "
