@@ -4,6 +4,7 @@
 #include "mesher/mesh_complex.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <tuple>
@@ -150,10 +151,26 @@ MeshComplex::DualQuery MeshComplex::dual_query(TetId t, int f, int label_t, int 
   const TetId n = tri_.neighbor(t, f);
   q.asked = true;
   if (label_t >= 0 && label_n >= 0) {
-    // Between the two label points, from the lexicographically smaller one:
-    // the answer is the facet's, whichever side asks.
+    // Between the two label points, from the one farther from the facet's
+    // plane (the lexicographically smaller one on a tie), measured with the
+    // corners in increasing id order: the answer is the facet's, whichever
+    // side asks. Where the segment crosses two patches (near a curve where
+    // surfaces meet) the end decides which crossing the oracle reports. A
+    // fixed lexicographic start made that choice follow the segment's global
+    // direction, one patch on one side of the domain and the other beyond.
+    // On torus + sphere (bench case, facet sizes 0.15-0.3) against the
+    // history-dependent start before it (from the side that asked): the
+    // lexicographic start gave +1.5% vertices over 61 sizes and +9% optimizer
+    // instructions over 16 (callgrind geometric mean); the far end gives -1.4%
+    // vertices and +0.4% instructions. The near end: +1.6% and +3.6%.
     const Vec3 &a = cells_[t].cc, &b = cells_[n].cc;
-    const bool swap = std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z);
+    VertexId k[3];
+    for (int i = 0; i < 3; ++i) k[i] = tri_.vertex(t, triangulation::kFacet[f][i]);
+    std::sort(k, k + 3);
+    const Vec3& p0 = tri_.point(k[0]);
+    const Vec3 normal = cross(tri_.point(k[1]) - p0, tri_.point(k[2]) - p0);
+    const double da = std::abs(dot(a - p0, normal)), db = std::abs(dot(b - p0, normal));
+    const bool swap = da != db ? da < db : std::tie(b.x, b.y, b.z) < std::tie(a.x, a.y, a.z);
     q.a = swap ? b : a;
     q.b = swap ? a : b;
     return q;
