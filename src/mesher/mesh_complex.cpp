@@ -199,6 +199,46 @@ MeshComplex::DualQuery MeshComplex::dual_query(TetId t, int f, int label_t, int 
   return q;
 }
 
+int MeshComplex::label_of(TetId t) {
+  return tri_.is_infinite(t) ? -1 : subdomain(circumcentre(t));
+}
+
+void MeshComplex::reslot(std::span<const TetId> created, std::span<const TetId> origins) {
+  if (created.size() != origins.size())
+    throw InternalError("mesher: reslot with " + std::to_string(created.size()) + " cells for " +
+                        std::to_string(origins.size()) + " origins");
+  grow_arrays();
+  // Read everything first: a slot may be the origin of one cell and the new
+  // place of another.
+  std::vector<MoveRecord::Saved>& moved = reslot_scratch_;
+  moved.clear();
+  for (size_t i = 0; i < created.size(); ++i) {
+    // Every restored cell gets a new version, as after restore(): the
+    // optimizers' queues and caches see the same history either way.
+    if (created[i] == origins[i]) {
+      ++cells_[created[i]].version;
+      continue;
+    }
+    MoveRecord::Saved& s = moved.emplace_back();
+    s.slot = created[i];
+    s.data = cells_[origins[i]];
+    for (int f = 0; f < 4; ++f)
+      if (s.data.rmask >> f & 1) s.facet[f] = *facets_.find(FacetSlot(origins[i], f));
+  }
+  for (size_t i = 0; i < created.size(); ++i) {
+    if (created[i] == origins[i]) continue;
+    for (int f = 0; f < 4; ++f) clear_facet(origins[i], f);
+    ++cells_[origins[i]].version;
+  }
+  for (const MoveRecord::Saved& s : moved) {
+    const uint32_t version = std::max(cells_[s.slot].version, s.data.version) + 1;
+    cells_[s.slot] = s.data;
+    cells_[s.slot].version = version;
+    for (int f = 0; f < 4; ++f)
+      if (s.data.rmask >> f & 1) facets_.set(FacetSlot(s.slot, f), s.facet[f]);
+  }
+}
+
 void MeshComplex::label_cell(TetId t) {
   CellData& c = cells_[t];
   ++c.version;

@@ -203,6 +203,14 @@ class MeshComplex {
   void refacet(MoveRecord& record);
   void restore(std::span<const TetId> removed, std::span<const TetId> created,
                std::span<const TetId> origins, MoveRecord& record);
+  // A move may also be refused before relabel, from what label_of() says of
+  // a few created cells: the complex never saw it, and after the
+  // triangulation's undo only the restored cells that came back in another
+  // slot than before (created[i] != origins[i]) move, with their facets.
+  void reslot(std::span<const TetId> created, std::span<const TetId> origins);
+  // The label relabel() would give finite cell t, without storing it
+  // (-1 for an infinite cell).
+  int label_of(TetId t);
 
   // The optimizers ask the same questions again and again (undos): give the
   // complex a cache of oracle answers for that time, or take it away.
@@ -249,6 +257,7 @@ class MeshComplex {
   template <class T>
   using Array = std::vector<T, util::HugePageAllocator<T>>;  // big, grown often
   Array<CellData> cells_;
+  std::vector<MoveRecord::Saved> reslot_scratch_;
   FacetMap facets_;  // by packed facet slot, both sides
   std::vector<int8_t> vdim_;
   std::vector<int32_t> vindex_;

@@ -130,7 +130,12 @@ class Mover {
   // The share of the changed region's volume the last move passed between
   // labels (see try_move); between relabelling and the facets' update.
   double exchanged_share(VertexId moved) const;
-  bool apply(VertexId v, const Vec3& p, double w);  // false: refused, nothing changed
+  // The triangulation's part of a move (false: refused, nothing changed).
+  bool apply(VertexId v, const Vec3& p, double w);
+  // Whether a created tetrahedron of the mesh is no better than must_beat,
+  // from the geometry and the labels of the bad ones only (the complex
+  // unchanged): the move would be refused.
+  bool fails_before_labels(double must_beat, bool allow_equal);
 
   mesher::MeshComplex& c_;
   triangulation::Triangulation& tri_;

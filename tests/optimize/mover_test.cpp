@@ -107,7 +107,12 @@ TEST(Mover, RefusedMoveRestoresTheComplex) {
     m.tri().adjacent_vertices(query, v, around);
     triangulation::VertexId u = around[0] == triangulation::kGhost ? around[1] : around[0];
     const Vec3 p = 0.6 * m.tri().point(v) + 0.4 * m.tri().point(u);
+    // Refused from the angles before the complex sees the move (reslot),
+    // and, asking for the created minimum, after relabelling (restore).
     EXPECT_FALSE(m.try_move(v, p, 0, 180));
+    double created_min = -1;
+    EXPECT_FALSE(m.try_move(v, p, 0, 180, false, &created_min));
+    EXPECT_GE(created_min, 0);
     ++tried;
   }
   EXPECT_GT(tried, 10u);
