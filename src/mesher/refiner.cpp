@@ -23,6 +23,16 @@ namespace {
 // brings in, but a feature thinner than the criteria resolve (a shell
 // thinner than the facet distance), where more seeds only add vertices.
 constexpr int kSeedingRounds = 8;
+// Surface seeds first (unseen.hpp) unless orphans are more than this share
+// of the vertices: then the domain is thinner than the criteria nearly
+// everywhere (a shell under its sample's spacing), and surface points on
+// both walls only add vertices (the shell between radii 0.99 and 1 at the
+// default sizes: 6 times as many, 243k, and 4216 pieces instead of 1463).
+// Measured, not derived: the Klein bottle's shell at facet and cell size 0.2
+// has between a tenth and a fifth of its vertices orphaned at the first
+// seeding and needs the surface seeds to reach 15 degrees (seeds 1-3: 11.4,
+// 2.5 and 7.9 degrees without), the thin shell more than a fifth.
+constexpr double kSurfaceSeedShare = 0.2;
 
 }  // namespace
 
@@ -254,10 +264,23 @@ StopReason Refiner::refine(RefinementStats& stats) {
     // refinement goes on from their facets (unseen.hpp).
     const std::vector<VertexId> orphans = orphan_surface_vertices(c_);
     stats.unseen_vertices = orphans.size();
-    if (orphans.empty() || seeding >= kSeedingRounds || orphans.size() >= orphans_before) break;
+    // A round that left as many orphans is followed by one more only when
+    // some of them get volume seeds for the first time (after surface seeds).
+    const bool new_kind = std::any_of(orphans.begin(), orphans.end(), [&](VertexId v) {
+      return v < surface_tried_.size() && surface_tried_[v] && !volume_tried_[v];
+    });
+    if (orphans.empty() || seeding >= kSeedingRounds ||
+        (orphans.size() >= orphans_before && !new_kind))
+      break;
     orphans_before = orphans.size();
+    for (VertexId v : orphans)
+      if (v < surface_tried_.size() && surface_tried_[v]) volume_tried_[v] = 1;
     delta_.clear();
-    const size_t seeds = seed_unseen_parts(c_, ctx_, orphans, delta_);
+    const bool allow_surface =
+        double(orphans.size()) <= kSurfaceSeedShare * double(tri_.number_of_vertices());
+    const size_t seeds =
+        seed_unseen_parts(c_, ctx_, orphans, allow_surface, surface_tried_, delta_);
+    volume_tried_.resize(surface_tried_.size(), 0);
     if (seeds == 0) break;
     stats.unseen_part_seeds += seeds;
     queue(delta_);

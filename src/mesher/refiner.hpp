@@ -64,6 +64,8 @@ class Refiner {
     uint32_t count = 0;
   };
   std::vector<Refusals> refusals_;
+  // Unseen-part seeding: orphans that had surface seeds, and volume seeds.
+  std::vector<char> surface_tried_, volume_tried_;
   std::chrono::steady_clock::time_point start_;
   size_t insertions_ = 0;
 };

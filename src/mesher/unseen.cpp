@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace tessa::mesher {
@@ -44,6 +45,7 @@ struct Seed {
   Vec3 centre;
   double radius = 0;
   int label = 0;
+  double reach = 0;  // half the distance from the orphan to its nearest neighbour
 };
 
 // A seed near orphan v, or radius 0 when no point of an unseen subdomain is
@@ -83,10 +85,10 @@ Seed find_seed(MeshComplex& complex, triangulation::Context& ctx, VertexId v,
       if (const auto c = domain.intersect(probe, p)) t_in = std::max(0.0, dot(c->point - p, u));
       if (const auto c = domain.intersect(probe, p + reach * u))
         t_out = std::min(reach, dot(c->point - p, u));
-      Seed seed{p + 0.5 * (t_in + t_out) * u, 0.25 * (t_out - t_in), label};
+      Seed seed{p + 0.5 * (t_in + t_out) * u, 0.25 * (t_out - t_in), label, reach};
       if (!(seed.radius > 0) || complex.subdomain(seed.centre) != label) {
         // A curved stretch: the probe itself, with a ball inside its part.
-        seed = {probe, 0.5 * std::min(s - t_in, t_out - s), label};
+        seed = {probe, 0.5 * std::min(s - t_in, t_out - s), label, reach};
       }
       if (seed.radius > 0) return seed;
     }
@@ -110,7 +112,8 @@ std::vector<VertexId> orphan_surface_vertices(const MeshComplex& complex) {
 }
 
 size_t seed_unseen_parts(MeshComplex& complex, triangulation::Context& ctx,
-                         std::span<const VertexId> orphans, ComplexDelta& delta) {
+                         std::span<const VertexId> orphans, bool allow_surface,
+                         std::vector<char>& surface_tried, ComplexDelta& delta) {
   const Triangulation& tri = complex.triangulation();
   std::vector<char> waiting(tri.vertex_capacity(), 0);
   std::vector<TetId> tets;
@@ -127,6 +130,30 @@ size_t seed_unseen_parts(MeshComplex& complex, triangulation::Context& ctx,
     for (VertexId u : adjacent)
       if (u != kGhost && u < waiting.size()) waiting[u] = 1;
     TetId hint = tri.incident_tet(v);
+    if (surface_tried.size() <= v) surface_tried.resize(tri.vertex_capacity(), 0);
+    if (allow_surface && !surface_tried[v]) {
+      surface_tried[v] = 1;
+      // Where the rays leave the seed's subdomain: searched out to 16 times
+      // the distance from v to its nearest neighbour (the part is about that
+      // small, or refinement would have seen it).
+      const double nearest = 4 * seed.reach;
+      bool placed = false;
+      for (const Vec3& corner : corners) {
+        std::optional<SurfacePoint> exit;
+        for (double r = nearest; r <= 16 * nearest && !exit; r *= 2)
+          exit = complex.domain().intersect(seed.centre, seed.centre + r * corner);
+        if (!exit) continue;
+        const auto r = complex.insert(ctx, exit->point, 0.0, 2, exit->patch, hint, &delta);
+        if (r.status == triangulation::InsertStatus::inserted) {
+          hint = tri.incident_tet(r.vertex);
+          placed = true;
+        }
+      }
+      if (placed) {
+        ++seeds;
+        continue;
+      }
+    }
     for (const Vec3& corner : corners) {
       const Vec3 x = seed.centre + seed.radius * corner;
       const auto r =

@@ -22,17 +22,34 @@ std::vector<VertexId> orphan_surface_vertices(const MeshComplex& complex);
 
 // For the given orphan surface vertices: looks near each (within half the distance to
 // its nearest neighbour, where no other vertex is closer) for a point whose
-// subdomain none of its tetrahedra has, and places there a seed: the four
-// corners of a regular tetrahedron inscribed in a ball around a point of that
-// subdomain, a ball empty of vertices, so that the tetrahedron is Delaunay
-// and takes that subdomain's label (its circumcentre is the ball's centre);
-// its facets then enter the complex and refinement goes on from them. The
-// corners are volume vertices (dimension 3, index their subdomain). Orphans
-// next to one seeded in the same call wait for the next call (they are
-// likely on the same unseen part, which refinement may reach from that
-// seed). Returns the number of seeds placed; `delta` gets what came in and
-// is still there.
+// subdomain none of its tetrahedra has, and places a seed around it, of one
+// of two kinds:
+// - surface seeds, the first time an orphan is seeded: where the rays from
+//   that point towards the corners of a regular tetrahedron leave its
+//   subdomain, surface vertices (dimension 2) that spread the unseen part's
+//   sample around it, so that a tetrahedron of the sample has its
+//   circumcentre inside and its facets enter the complex;
+// - volume seeds, for an orphan whose surface seeds left it an orphan (a
+//   part too thin for a tetrahedron of surface points to hold a centre
+//   inside, like a shell thinner than its sample): the four corners of a
+//   regular tetrahedron inscribed in a ball around that point, a ball empty
+//   of vertices, so that the tetrahedron is Delaunay and takes that
+//   subdomain's label (its circumcentre is the ball's centre), the corners
+//   volume vertices (dimension 3, index their subdomain).
+// Volume seeds come second because they sit close to the surface: a facet
+// with a volume vertex fails the topology criterion, so the surface around
+// them is refined until their Voronoi cells leave it (300 balls of radius
+// 0.06: some balls took 5 times the median's vertices, with edges of 0.002,
+// and the last slivers, all four corners on the surface, stopped the
+// optimizers at 8.9 degrees; with surface seeds first 15).
+// Refinement goes on from the facets that come in. Orphans next to one
+// seeded in the same call wait for the next call (they are likely on the
+// same unseen part, which refinement may reach from that seed). `surface_tried`
+// (per vertex id, grown as needed) marks the orphans that had surface seeds.
+// Returns the number of seeds placed; `delta` gets what came in and is still
+// there.
 size_t seed_unseen_parts(MeshComplex& complex, triangulation::Context& ctx,
-                         std::span<const VertexId> orphans, ComplexDelta& delta);
+                         std::span<const VertexId> orphans, bool allow_surface,
+                         std::vector<char>& surface_tried, ComplexDelta& delta);
 
 }  // namespace tessa::mesher

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "tessa/shapes.hpp"
 #include "tessa/tessa.hpp"
 
 namespace tessa {
@@ -101,6 +102,27 @@ TEST(ImplicitInit, EverySmallBallOfAChainIsMeshed) {
       {{0, 0, 0}, 2.0});
   const Mesh m = make_mesh(*balls, default_criteria(*balls), no_optimization());
   EXPECT_EQ(components(m), kBalls);
+}
+
+// The Klein bottle's shell at facet and cell size 0.2 (issue 13's case): a
+// tenth to a fifth of its vertices are orphans at the first seeding. Volume
+// seeds there sat next to the surface, and the facets around them, failing
+// the topology criterion, were refined into clusters of tiny all-surface
+// tetrahedra: the default optimization ended at 2.52 degrees with seed 2
+// (11.38 and 7.91 with seeds 1 and 3). Surface seeds first: 15.
+TEST(ImplicitInit, SurfaceSeedsLeaveNoSliverTheOptimizersCannotLift) {
+  const auto klein = make_shape_domain(*find_shape("klein"));
+  MeshCriteria c;  // as `tessa mesh --shape klein --facet-size 0.2 --cell-size 0.2` makes them
+  c.facet.angle = 30;
+  c.facet.size = 0.2;
+  c.cell.radius_edge_ratio = 2;
+  c.cell.size = 0.2;
+  MeshOptions o;  // the default optimization
+  o.seed = 2;
+  const Mesh m = make_mesh(*klein, c, o);
+  EXPECT_GE(m.refinement.unseen_part_seeds, 1u);
+  ASSERT_FALSE(m.optimization.empty());
+  EXPECT_GE(m.optimization.back().min_dihedral_after, 15.0);
 }
 
 // The unit sphere in a bounding sphere of radius 1e12: its boundary is seen
