@@ -1,0 +1,149 @@
+// An axis-aligned bounding box tree over a triangle soup, with the queries the
+// polyhedral domain oracle needs: first hit of a segment or ray, crossing
+// counts, closest point and an exact inside test (geometry layer; the coming
+// PolyhedralDomain in src/domain/ builds on it).
+//
+// Which triangles a segment, a ray or a point meets is decided with the exact
+// predicates of predicates.hpp; only the returned intersection points,
+// parameters and distances are computed in double. Degenerate conventions:
+//
+// - Segments and rays meet CLOSED triangles: a segment through an edge or a
+//   vertex meets every triangle sharing it, a segment in a triangle's plane
+//   meets it when it touches the closed triangle, an endpoint on a triangle
+//   meets it. Hence a segment from a point inside a closed surface to a point
+//   outside always reports a hit (it must touch the surface's point set, and
+//   every surface point lies in some closed triangle). A touching segment (one
+//   that grazes a vertex without crossing) reports a hit too.
+// - Triangles whose three vertices are collinear (exactly) are never met by a
+//   segment or ray and take no part in inside(); in a closed surface their
+//   points lie on the edges of their non-degenerate neighbours. closest_point
+//   handles them (as their edges).
+// - side() decides with a ray from p towards +x whose origin is perturbed
+//   symbolically to (p.x, p.y + eps, p.z + eps^2) (simulation of simplicity,
+//   Edelsbrunner & Muecke 1990): the perturbed ray never passes through an
+//   edge or vertex in the (y,z) projection, so every crossing is a transversal
+//   crossing of one triangle's interior and parity (or the signed count, the
+//   winding number) is exact. A point exactly on a (closed, non-degenerate)
+//   triangle is reported as Side::kOnSurface, tested exactly.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "geometry/vec3.hpp"
+
+namespace tessa::geometry {
+
+// Where a segment or ray first meets the surface. `t` is the parameter along
+// a + t (b - a) (segments, in [0, 1]) or origin + t direction (rays, >= 0),
+// computed in double; `point` is the intersection computed in double and then
+// moved to the nearest point of the closed triangle.
+struct SurfaceHit {
+  uint32_t triangle = 0;
+  Vec3 point;
+  double t = 0.0;
+};
+
+// The nearest point of the surface to a query point.
+struct ClosestPoint {
+  uint32_t triangle = 0;
+  Vec3 point;
+  double squared_distance = 0.0;
+};
+
+enum class Side { kOutside, kInside, kOnSurface };
+
+// Nearest point of the closed triangle (a, b, c) to p, in double; robust for
+// degenerate triangles (collinear or repeated vertices: nearest point of the
+// edges). Exposed for the tests and the oracle's projection.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Exact: does the closed segment [a, b] meet the closed triangle (t0, t1, t2)?
+// (Conventions above; a == b is a point query; collinear triangles: false.)
+bool segment_meets_triangle(const Vec3& a, const Vec3& b, const Vec3& t0, const Vec3& t1,
+                            const Vec3& t2);
+// Exact: does the ray from origin through `through` (origin != through) meet
+// the closed triangle?
+bool ray_meets_triangle(const Vec3& origin, const Vec3& through, const Vec3& t0, const Vec3& t1,
+                        const Vec3& t2);
+// Exact: does p lie on the closed triangle (collinear triangles: false)?
+bool point_on_triangle(const Vec3& p, const Vec3& t0, const Vec3& t1, const Vec3& t2);
+
+class TriangleTree {
+ public:
+  using Triangle = std::array<uint32_t, 3>;
+
+  // Builds the tree over the soup (indices must be < points.size(); throws
+  // std::invalid_argument otherwise). Top-down, splitting each node at the
+  // median of its triangles' centroids along the longest axis of their
+  // bounding box (O(n log n): nth_element per level); leaves hold at most
+  // kLeafSize triangles.
+  TriangleTree(std::vector<Vec3> points, std::vector<Triangle> triangles);
+
+  // First triangle met by the closed segment a -> b (smallest t, then smallest
+  // triangle id), or nullopt.
+  std::optional<SurfaceHit> first_hit(const Vec3& a, const Vec3& b) const;
+  // Same for the ray from origin along direction (non-zero, finite). The ray is
+  // the one from origin through origin + direction (that point rounded once),
+  // so that the exact predicates see two points; t is along that rounded
+  // direction. nullopt when origin + direction rounds to origin.
+  std::optional<SurfaceHit> ray_first_hit(const Vec3& origin, const Vec3& direction) const;
+  // Number of triangles the closed segment meets (closed convention: a segment
+  // through an edge counts both triangles). Two or more hits between two
+  // points of one side is how the oracle sees a thin wall.
+  size_t count_crossings(const Vec3& a, const Vec3& b) const;
+  // Exact: do a and b lie on different sides of the closed surface? The parity
+  // of side()'s perturbed rays from a and b; a point on the surface takes the
+  // side of its perturbed copy (p.x, p.y + eps, p.z + eps^2), so the answer is
+  // defined and consistent for every pair.
+  bool crosses_odd(const Vec3& a, const Vec3& b) const;
+
+  // Nearest surface point (smallest squared distance, then smallest triangle
+  // id); nullopt for an empty soup.
+  std::optional<ClosestPoint> closest_point(const Vec3& p) const;
+
+  // Exact side of p for a closed surface (see the conventions above).
+  Side side(const Vec3& p) const;
+  bool inside(const Vec3& p) const { return side(p) == Side::kInside; }
+  // Signed crossings of side()'s perturbed ray: +1 for each triangle it leaves
+  // through (normal (t1-t0)x(t2-t0) along +x), -1 for each it enters. For a
+  // closed surface oriented outwards: 1 inside, 0 outside. Meaningless (any
+  // value) for a point on the surface.
+  int winding_number(const Vec3& p) const;
+
+  size_t triangle_count() const { return triangles_.size(); }
+  size_t node_count() const { return nodes_.size(); }
+  int depth() const { return depth_; }
+
+  static constexpr uint32_t kLeafSize = 4;
+
+ private:
+  struct Box {
+    Vec3 lo, hi;
+  };
+  // Flat node: an inner node's children are nodes [first, first + 1]; a
+  // leaf's triangles are slots [first, first + count) of order_/corners_.
+  struct Node {
+    Box box;
+    uint32_t first = 0;
+    uint32_t count = 0;  // 0 for inner nodes
+  };
+  template <typename Visit>
+  void for_each_candidate_on_line(const Vec3& a, const Vec3& w, double t_max, const double* t_best,
+                                  Visit&& visit) const;
+  std::optional<SurfaceHit> first_hit_impl(const Vec3& a, const Vec3& b, bool ray) const;
+  // side() and winding_number() share one traversal.
+  void ray_x(const Vec3& p, bool* on_surface, int* winding, int* parity) const;
+
+  std::vector<Vec3> points_;
+  std::vector<Triangle> triangles_;
+  std::vector<Node> nodes_;
+  std::vector<uint32_t> order_;               // slot -> triangle id
+  std::vector<std::array<Vec3, 3>> corners_;  // slot -> vertex coordinates
+  std::vector<uint8_t> degenerate_;           // slot -> collinear vertices
+  int depth_ = 0;
+};
+
+}  // namespace tessa::geometry
