@@ -26,6 +26,9 @@ tessa_bench(bench_predicates)
 # The triangulation demo (was `tessa demo`): random points in the unit cube,
 # counts, timing, validity and the predicates' exact-stage counts.
 tessa_bench(bench_demo)
+# The triangle AABB tree of the coming polyhedral oracle: build time and
+# queries/s on a ~100k-triangle torus (a CGAL AABB_tree peer can sit beside it).
+tessa_bench(bench_triangle_tree)
 
 # Implicit-domain meshing (the manual's "Implicit Function" table): Tessa's
 # make_mesh and CGAL Mesh_3 on the same function and criteria
