@@ -286,12 +286,8 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
     const Vec3& a = points_[triangles_[i][0]];
     const Vec3& b = points_[triangles_[i][1]];
     const Vec3& c = points_[triangles_[i][2]];
-    // Boxes of exact vertex coordinates (min/max round nothing), so a box
-    // always contains its triangle.
-    for (int k = 0; k < 3; ++k) {
-      tri_box[i].lo[k] = std::min({a[k], b[k], c[k]});
-      tri_box[i].hi[k] = std::max({a[k], b[k], c[k]});
-    }
+    // Exact boxes, so a box always contains its triangle.
+    tri_box[i] = box_of({a, b, c});
     centroid[i] = (a + b + c) / 3.0;
   }
   order_.resize(n);
@@ -355,6 +351,15 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
   }
 }
 
+TriangleTree::Box TriangleTree::box_of(const std::array<Vec3, 3>& c) {
+  Box b;
+  for (int k = 0; k < 3; ++k) {
+    b.lo[k] = std::min({c[0][k], c[1][k], c[2][k]});
+    b.hi[k] = std::max({c[0][k], c[1][k], c[2][k]});
+  }
+  return b;
+}
+
 template <typename Visit>
 void TriangleTree::for_each_candidate_on_line(const Vec3& a, const Vec3& w, double t_max,
                                               const double* t_best, Visit&& visit) const {
@@ -368,7 +373,9 @@ void TriangleTree::for_each_candidate_on_line(const Vec3& a, const Vec3& w, doub
   while (!stack.empty()) {
     const auto [id, t_enter] = stack.back();
     stack.pop_back();
-    if (t_best && t_enter > *t_best + kSlack * (1.0 + *t_best)) continue;
+    // Exact pruning: every triangle below has its parameter raised to at
+    // least its own box's entry (first_hit_impl), which is >= this one.
+    if (t_best && t_enter > *t_best) continue;
     const Node& node = nodes_[id];
     if (node.count > 0) {
       for (uint32_t s = node.first; s < node.first + node.count; ++s) visit(s);
@@ -404,7 +411,14 @@ std::optional<SurfaceHit> TriangleTree::first_hit_impl(const Vec3& a, const Vec3
     const auto& c = corners_[s];
     bool coplanar = false;
     if (!query_meets_triangle(a, b, ray, c[0], c[1], c[2], &coplanar)) return;
-    const double t = a == b ? 0.0 : hit_parameter(a, b, ray, c[0], c[1], c[2], coplanar);
+    double t = a == b ? 0.0 : hit_parameter(a, b, ray, c[0], c[1], c[2], coplanar) + 0.0;
+    // Raised to the (rounded, lowered) entry of the triangle's box: a no-op
+    // but for rounding, and it makes the traversal's pruning exact, so the
+    // answer is the brute-force scan's, bit for bit. (Box entries grow
+    // monotonically from a node to its children: every rounding is monotone.)
+    const Box tb = box_of(c);
+    double t_box = 0.0;
+    if (slab(tb.lo, tb.hi, a, w, ray ? kInf : 1.0, &t_box)) t = std::max(t, t_box);
     const uint32_t id = order_[s];
     if (!best || t < best->t || (t == best->t && id < best->triangle)) {
       best = SurfaceHit{id, closest_point_on_triangle(a + t * w, c[0], c[1], c[2]), t};
@@ -445,15 +459,16 @@ std::optional<ClosestPoint> TriangleTree::closest_point(const Vec3& p) const {
   while (!stack.empty()) {
     const auto [id, d_box] = stack.back();
     stack.pop_back();
-    // The box distance is rounded (a few ulps); the slack keeps every box that
-    // may hold an equally near triangle, so the id tie-break is exact.
-    if (d_box * (1.0 - kSlack) > d_best) continue;
+    // Exact pruning, as in first_hit: a triangle's distance is raised to at
+    // least its box's, which is >= every enclosing box's (monotone roundings).
+    if (d_box > d_best) continue;
     const Node& node = nodes_[id];
     if (node.count > 0) {
       for (uint32_t s = node.first; s < node.first + node.count; ++s) {
         const auto& c = corners_[s];
         const Vec3 q = closest_point_on_triangle(p, c[0], c[1], c[2]);
-        const double d2 = squared_distance(p, q);
+        const Box tb = box_of(c);
+        const double d2 = std::max(squared_distance(p, q), box_squared_distance(tb.lo, tb.hi, p));
         const uint32_t tri = order_[s];
         if (!best || d2 < d_best || (d2 == d_best && tri < best->triangle)) {
           best = ClosestPoint{tri, q, d2};

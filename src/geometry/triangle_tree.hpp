@@ -38,15 +38,19 @@ namespace tessa::geometry {
 
 // Where a segment or ray first meets the surface. `t` is the parameter along
 // a + t (b - a) (segments, in [0, 1]) or origin + t direction (rays, >= 0),
-// computed in double; `point` is the intersection computed in double and then
-// moved to the nearest point of the closed triangle.
+// computed in double (and raised to the entry of the triangle's bounding box
+// when rounding put it below, which keeps the tree's pruning exact); `point` is
+// a + t (b - a) moved to the nearest point of the closed triangle.
 struct SurfaceHit {
   uint32_t triangle = 0;
   Vec3 point;
   double t = 0.0;
 };
 
-// The nearest point of the surface to a query point.
+// The nearest point of the surface to a query point. `squared_distance` is
+// |p - point|^2 in double, raised (by rounding-sized amounts at most) to the
+// distance of the triangle's bounding box when that is larger, which keeps the
+// tree's pruning exact.
 struct ClosestPoint {
   uint32_t triangle = 0;
   Vec3 point;
@@ -130,6 +134,8 @@ class TriangleTree {
     uint32_t first = 0;
     uint32_t count = 0;  // 0 for inner nodes
   };
+  // Bounding box of exact corner coordinates (min/max round nothing).
+  static Box box_of(const std::array<Vec3, 3>& c);
   template <typename Visit>
   void for_each_candidate_on_line(const Vec3& a, const Vec3& w, double t_max, const double* t_best,
                                   Visit&& visit) const;

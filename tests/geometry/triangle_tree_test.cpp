@@ -165,12 +165,9 @@ class Brute {
   }
   ClosestPoint closest(const Vec3& p) const {
     ClosestPoint best{0, {}, INFINITY};
-    for (uint32_t i = 0; i < soup_.triangles.size(); ++i) {
-      const Triangle& t = soup_.triangles[i];
-      const Vec3 q =
-          closest_point_on_triangle(p, soup_.points[t[0]], soup_.points[t[1]], soup_.points[t[2]]);
-      const double d2 = squared_distance(p, q);
-      if (d2 < best.squared_distance) best = {i, q, d2};
+    for (uint32_t i = 0; i < single_.size(); ++i) {
+      const ClosestPoint c = *single_[i].closest_point(p);
+      if (c.squared_distance < best.squared_distance) best = {i, c.point, c.squared_distance};
     }
     return best;
   }
