@@ -53,6 +53,8 @@ void run(const char* name, size_t queries, F&& f) {
               1e6 * s / double(queries), sum);
 }
 
+void queries_on(const g::TriangleTree& tree, size_t queries);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,13 +65,22 @@ int main(int argc, char** argv) {
   torus(triangles, &points, &tris);
   const size_t n = tris.size();
 
-  const auto t0 = std::chrono::steady_clock::now();
-  const g::TriangleTree tree(std::move(points), std::move(tris));
-  const auto t1 = std::chrono::steady_clock::now();
-  std::printf("torus: %zu triangles, build %.1f ms, %zu nodes, depth %d\n", n,
-              std::chrono::duration<double, std::milli>(t1 - t0).count(), tree.node_count(),
-              tree.depth());
+  for (const auto split : {g::TriangleTree::Split::kMedian, g::TriangleTree::Split::kBinnedSah}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const g::TriangleTree tree(points, tris, split);
+    const auto t1 = std::chrono::steady_clock::now();
+    std::printf("torus: %zu triangles, %s split, build %.1f ms, %zu nodes, depth %d\n", n,
+                split == g::TriangleTree::Split::kMedian ? "median" : "binned SAH",
+                std::chrono::duration<double, std::milli>(t1 - t0).count(), tree.node_count(),
+                tree.depth());
+    queries_on(tree, queries);
+  }
+  return 0;
+}
 
+namespace {
+
+void queries_on(const g::TriangleTree& tree, size_t queries) {
   // Query points in the torus's bounding box (slightly enlarged); segments of
   // length about 0.2 (like dual segments of a mesh of that size) and long ones.
   std::mt19937_64 rng(1);
@@ -101,5 +112,6 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(s.orient3d_exact),
               static_cast<unsigned long long>(s.orient2d_filter),
               static_cast<unsigned long long>(s.orient2d_exact));
-  return 0;
 }
+
+}  // namespace

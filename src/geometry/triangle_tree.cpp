@@ -266,7 +266,96 @@ bool ray_meets_triangle(const Vec3& origin, const Vec3& through, const Vec3& t0,
   return query_meets_triangle(origin, through, true, t0, t1, t2, &coplanar);
 }
 
-TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> triangles)
+namespace {
+double half_area(const Vec3& lo, const Vec3& hi) {
+  const Vec3 e = hi - lo;
+  return e.x * e.y + e.y * e.z + e.z * e.x;
+}
+}  // namespace
+
+// Binned surface area heuristic (Wald, "On fast construction of SAH-based
+// bounding volume hierarchies", 2007): centroids in kBins bins along `axis`,
+// the split plane between bins that minimizes area(L) n(L) + area(R) n(R),
+// then a partition. Returns the first slot of the right part, or 0 to ask for
+// the median: when the centroids do not spread, or when the best split leaves
+// fewer than 1/16 of the triangles on one side, which bounds the depth by
+// log_{16/15} n and keeps the build O(n log n).
+uint32_t TriangleTree::sah_split(uint32_t begin, uint32_t end, int axis, const Box& cbox,
+                                 const std::vector<Vec3>& centroid,
+                                 const std::vector<Box>& tri_box) {
+  constexpr int kBins = 16;
+  const double lo = cbox.lo[axis], extent = cbox.hi[axis] - lo;
+  if (!(extent > 0.0)) return 0;
+  const double scale = kBins / extent;
+  auto bin_of = [&](uint32_t t) {
+    return std::min(kBins - 1, static_cast<int>((centroid[t][axis] - lo) * scale));
+  };
+  std::array<Box, kBins> bin_box;
+  std::array<uint32_t, kBins> bin_count{};
+  for (uint32_t s = begin; s < end; ++s) {
+    const uint32_t t = order_[s];
+    const int b = bin_of(t);
+    if (bin_count[b]++ == 0) {
+      bin_box[b] = tri_box[t];
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        bin_box[b].lo[k] = std::min(bin_box[b].lo[k], tri_box[t].lo[k]);
+        bin_box[b].hi[k] = std::max(bin_box[b].hi[k], tri_box[t].hi[k]);
+      }
+    }
+  }
+  // Sweep from the right for the suffix costs, then from the left.
+  std::array<double, kBins> right_cost{};
+  Box acc{};
+  uint32_t n_acc = 0;
+  for (int b = kBins - 1; b > 0; --b) {
+    if (bin_count[b] > 0) {
+      if (n_acc == 0) {
+        acc = bin_box[b];
+      } else {
+        for (int k = 0; k < 3; ++k) {
+          acc.lo[k] = std::min(acc.lo[k], bin_box[b].lo[k]);
+          acc.hi[k] = std::max(acc.hi[k], bin_box[b].hi[k]);
+        }
+      }
+      n_acc += bin_count[b];
+    }
+    right_cost[b] = n_acc > 0 ? half_area(acc.lo, acc.hi) * n_acc : 0.0;
+  }
+  std::array<uint32_t, kBins> left_count{};
+  double best_cost = kInf;
+  int best_bin = -1;  // the right part starts at bin best_bin
+  n_acc = 0;
+  for (int b = 0; b + 1 < kBins; ++b) {
+    if (bin_count[b] > 0) {
+      if (n_acc == 0) {
+        acc = bin_box[b];
+      } else {
+        for (int k = 0; k < 3; ++k) {
+          acc.lo[k] = std::min(acc.lo[k], bin_box[b].lo[k]);
+          acc.hi[k] = std::max(acc.hi[k], bin_box[b].hi[k]);
+        }
+      }
+      n_acc += bin_count[b];
+    }
+    left_count[b] = n_acc;
+    const double cost = (n_acc > 0 ? half_area(acc.lo, acc.hi) * n_acc : 0.0) + right_cost[b + 1];
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_bin = b + 1;
+    }
+  }
+  const uint32_t count = end - begin;
+  if (best_bin < 0) return 0;
+  const uint32_t n_left = left_count[best_bin - 1];
+  if (n_left < count / 16 + 1 || count - n_left < count / 16 + 1) return 0;
+  // std::partition is deterministic for a given input order, so is the tree.
+  const auto it = std::partition(order_.begin() + begin, order_.begin() + end,
+                                 [&](uint32_t t) { return bin_of(t) < best_bin; });
+  return static_cast<uint32_t>(it - order_.begin());
+}
+
+TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> triangles, Split split)
     : points_(std::move(points)), triangles_(std::move(triangles)) {
   const size_t n = triangles_.size();
   if (n >= std::numeric_limits<uint32_t>::max() / 2) {
@@ -327,14 +416,20 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
       continue;
     }
     const int axis = dominant_axis(cbox.hi - cbox.lo);
-    const uint32_t mid = task.begin + count / 2;
-    // Ties in the centroid coordinate are broken by triangle id, so the tree
-    // (and every answer's tie-break) does not depend on nth_element's choices.
-    std::nth_element(order_.begin() + task.begin, order_.begin() + mid, order_.begin() + task.end,
-                     [&](uint32_t x, uint32_t y) {
-                       const double cx = centroid[x][axis], cy = centroid[y][axis];
-                       return cx < cy || (cx == cy && x < y);
-                     });
+    uint32_t mid = 0;
+    if (split == Split::kBinnedSah) {
+      mid = sah_split(task.begin, task.end, axis, cbox, centroid, tri_box);
+    }
+    if (mid == 0) {
+      mid = task.begin + count / 2;
+      // Ties in the centroid coordinate are broken by triangle id, so the tree
+      // (and every answer's tie-break) does not depend on nth_element's choices.
+      std::nth_element(order_.begin() + task.begin, order_.begin() + mid, order_.begin() + task.end,
+                       [&](uint32_t x, uint32_t y) {
+                         const double cx = centroid[x][axis], cy = centroid[y][axis];
+                         return cx < cy || (cx == cy && x < y);
+                       });
+    }
     const uint32_t left = static_cast<uint32_t>(nodes_.size());
     nodes_.emplace_back();
     nodes_.emplace_back();
@@ -466,9 +561,11 @@ std::optional<ClosestPoint> TriangleTree::closest_point(const Vec3& p) const {
     if (node.count > 0) {
       for (uint32_t s = node.first; s < node.first + node.count; ++s) {
         const auto& c = corners_[s];
-        const Vec3 q = closest_point_on_triangle(p, c[0], c[1], c[2]);
         const Box tb = box_of(c);
-        const double d2 = std::max(squared_distance(p, q), box_squared_distance(tb.lo, tb.hi, p));
+        const double d_tri_box = box_squared_distance(tb.lo, tb.hi, p);
+        if (d_tri_box > d_best) continue;  // cannot win, not even a tie
+        const Vec3 q = closest_point_on_triangle(p, c[0], c[1], c[2]);
+        const double d2 = std::max(squared_distance(p, q), d_tri_box);
         const uint32_t tri = order_[s];
         if (!best || d2 < d_best || (d2 == d_best && tri < best->triangle)) {
           best = ClosestPoint{tri, q, d2};
@@ -480,13 +577,15 @@ std::optional<ClosestPoint> TriangleTree::closest_point(const Vec3& p) const {
     const uint32_t l = node.first, r = node.first + 1;
     const double dl = box_squared_distance(nodes_[l].box.lo, nodes_[l].box.hi, p);
     const double dr = box_squared_distance(nodes_[r].box.lo, nodes_[r].box.hi, p);
-    // Nearer child on top of the stack.
+    // Nearer child on top of the stack; a child farther than the best so far
+    // is not pushed at all.
+    const bool near_l = dl <= d_best, near_r = dr <= d_best;
     if (dl <= dr) {
-      stack.emplace_back(r, dr);
-      stack.emplace_back(l, dl);
+      if (near_r) stack.emplace_back(r, dr);
+      if (near_l) stack.emplace_back(l, dl);
     } else {
-      stack.emplace_back(l, dl);
-      stack.emplace_back(r, dr);
+      if (near_l) stack.emplace_back(l, dl);
+      if (near_r) stack.emplace_back(r, dr);
     }
   }
   return best;

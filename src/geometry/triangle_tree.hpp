@@ -79,12 +79,18 @@ class TriangleTree {
  public:
   using Triangle = std::array<uint32_t, 3>;
 
+  // How a node's triangles are split, always along the longest axis of their
+  // centroids' box: at the median centroid (balanced, depth
+  // ceil(log2(n / kLeafSize)) + 1), or by the binned surface area heuristic
+  // (falls back to the median when a side would hold less than 1/16). Both
+  // build in O(n log n); bench/bench_triangle_tree compares them.
+  enum class Split { kMedian, kBinnedSah };
+
   // Builds the tree over the soup (indices must be < points.size(); throws
-  // std::invalid_argument otherwise). Top-down, splitting each node at the
-  // median of its triangles' centroids along the longest axis of their
-  // bounding box (O(n log n): nth_element per level); leaves hold at most
-  // kLeafSize triangles.
-  TriangleTree(std::vector<Vec3> points, std::vector<Triangle> triangles);
+  // std::invalid_argument otherwise). Top-down; leaves hold at most kLeafSize
+  // triangles. The answers do not depend on `split` (only the speed does).
+  TriangleTree(std::vector<Vec3> points, std::vector<Triangle> triangles,
+               Split split = Split::kMedian);
 
   // First triangle met by the closed segment a -> b (smallest t, then smallest
   // triangle id), or nullopt.
@@ -134,6 +140,8 @@ class TriangleTree {
     uint32_t first = 0;
     uint32_t count = 0;  // 0 for inner nodes
   };
+  uint32_t sah_split(uint32_t begin, uint32_t end, int axis, const Box& cbox,
+                     const std::vector<Vec3>& centroid, const std::vector<Box>& tri_box);
   // Bounding box of exact corner coordinates (min/max round nothing).
   static Box box_of(const std::array<Vec3, 3>& c);
   template <typename Visit>

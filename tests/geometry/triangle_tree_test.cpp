@@ -421,6 +421,40 @@ TEST(TriangleTree, DegenerateTriangles) {
   EXPECT_NEAR(q.y, 0.5, 1e-15);
 }
 
+// The split only changes the speed: a binned-SAH tree answers exactly as the
+// median tree (both equal brute force), and its depth stays logarithmic.
+TEST(TriangleTree, SahTreeAnswersAsMedianTree) {
+  const Soup s = icosphere(4);
+  const TriangleTree median(s.points, s.triangles, TriangleTree::Split::kMedian);
+  const TriangleTree sah(s.points, s.triangles, TriangleTree::Split::kBinnedSah);
+  EXPECT_LE(sah.depth(),
+            int(std::ceil(std::log(double(s.triangles.size())) / std::log(16.0 / 15.0))) + 1);
+  std::mt19937_64 rng(8);
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 a = random_point(rng, 1.5), b = random_point(rng, 1.5);
+    SCOPED_TRACE(i);
+    expect_same_hit(sah.first_hit(a, b), median.first_hit(a, b));
+    expect_same_hit(sah.ray_first_hit(a, b - a), median.ray_first_hit(a, b - a));
+    EXPECT_EQ(sah.count_crossings(a, b), median.count_crossings(a, b));
+    const auto c1 = sah.closest_point(a), c2 = median.closest_point(a);
+    EXPECT_EQ(c1->triangle, c2->triangle);
+    EXPECT_EQ(c1->squared_distance, c2->squared_distance);
+    EXPECT_EQ(sah.side(a), median.side(a));
+  }
+  // And on the cube's exact grid (ties everywhere).
+  const Soup c = cube();
+  const TriangleTree cm(c.points, c.triangles),
+      cs(c.points, c.triangles, TriangleTree::Split::kBinnedSah);
+  for (int i = 0; i < 500; ++i) {
+    std::uniform_int_distribution<int> g(-4, 4);
+    const Vec3 a{g(rng) / 2.0, g(rng) / 2.0, g(rng) / 2.0};
+    const Vec3 b{g(rng) / 2.0, g(rng) / 2.0, g(rng) / 2.0};
+    expect_same_hit(cs.first_hit(a, b), cm.first_hit(a, b));
+    EXPECT_EQ(cs.closest_point(a)->triangle, cm.closest_point(a)->triangle);
+    EXPECT_EQ(cs.side(a), cm.side(a));
+  }
+}
+
 TEST(TriangleTree, Deterministic) {
   const Soup s = icosphere(3);
   const TriangleTree t1(s.points, s.triangles), t2(s.points, s.triangles);
