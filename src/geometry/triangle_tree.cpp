@@ -161,7 +161,7 @@ double hit_parameter(const Vec3& a, const Vec3& b, bool ray, const Vec3& t0, con
     }
     if (std::isfinite(t)) best = std::min(best, std::clamp(t, 0.0, t_hi));
   }
-  return best;
+  return std::isfinite(best) ? best : 0.0;  // a ray whose parameters all overflowed
 }
 
 // Slab test, conservative (kSlack): the parameter interval [lo, hi] of the
