@@ -361,6 +361,12 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
   if (n >= std::numeric_limits<uint32_t>::max() / 2) {
     throw std::invalid_argument("TriangleTree: too many triangles");
   }
+  // The exact predicates are exact only inside their supported range.
+  for (const Vec3& p : points_) {
+    if (!in_supported_range(p)) {
+      throw std::invalid_argument("TriangleTree: a point is outside the predicates' range");
+    }
+  }
   for (const Triangle& t : triangles_) {
     for (uint32_t v : t) {
       if (v >= points_.size())

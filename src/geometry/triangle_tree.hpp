@@ -86,8 +86,10 @@ class TriangleTree {
   // build in O(n log n); bench/bench_triangle_tree compares them.
   enum class Split { kMedian, kBinnedSah };
 
-  // Builds the tree over the soup (indices must be < points.size(); throws
-  // std::invalid_argument otherwise). Top-down; leaves hold at most kLeafSize
+  // Builds the tree over the soup (indices must be < points.size() and points
+  // inside the predicates' supported range, see in_supported_range; throws
+  // std::invalid_argument otherwise). Queries are exact for query points in
+  // that range too. Top-down; leaves hold at most kLeafSize
   // triangles. The answers do not depend on `split` (only the speed does).
   TriangleTree(std::vector<Vec3> points, std::vector<Triangle> triangles,
                Split split = Split::kMedian);

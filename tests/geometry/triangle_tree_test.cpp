@@ -221,6 +221,8 @@ TEST(TriangleTree, BuildIsBalanced) {
 
 TEST(TriangleTree, RejectsBadIndices) {
   EXPECT_THROW(TriangleTree({{0, 0, 0}, {1, 0, 0}}, {{0, 1, 2}}), std::invalid_argument);
+  EXPECT_THROW(TriangleTree({{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}}, {{0, 1, 2}}),
+               std::invalid_argument);
 }
 
 TEST(TriangleTree, EmptySoup) {
