@@ -24,7 +24,14 @@
 //   edge or vertex in the (y,z) projection, so every crossing is a transversal
 //   crossing of one triangle's interior and parity (or the signed count, the
 //   winding number) is exact. A point exactly on a (closed, non-degenerate)
-//   triangle is reported as Side::kOnSurface, tested exactly.
+//   triangle is reported as Side::kOnSurface, tested exactly. Chosen over
+//   the generalized winding number (Jacobson, Kavan & Sorkine-Hornung,
+//   "Robust inside-outside segmentation using generalized winding numbers",
+//   2013) because it needs orient3d/orient2d signs and coordinate comparisons
+//   only, so it is exact up to the surface itself, where a sum of solid angles
+//   (atan2 in double) is only reliable at some distance from it. The price:
+//   it assumes a closed surface (an open one gives a direction-dependent
+//   answer), where the winding number degrades gracefully.
 #pragma once
 
 #include <array>
@@ -103,8 +110,10 @@ class TriangleTree {
   // direction. nullopt when origin + direction rounds to origin.
   std::optional<SurfaceHit> ray_first_hit(const Vec3& origin, const Vec3& direction) const;
   // Number of triangles the closed segment meets (closed convention: a segment
-  // through an edge counts both triangles). Two or more hits between two
-  // points of one side is how the oracle sees a thin wall.
+  // through an edge counts both triangles, through a vertex every triangle
+  // around it, a grazing touch counts). So it over-counts at edges and
+  // vertices: a thin-wall test wants count >= 2 together with crosses_odd,
+  // or a segment moved off the degeneracy.
   size_t count_crossings(const Vec3& a, const Vec3& b) const;
   // Exact: do a and b lie on different sides of the closed surface? The parity
   // of side()'s perturbed rays from a and b; a point on the surface takes the
