@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "geometry/predicates.hpp"
+#include "tessa/error.hpp"
+#include "util/format.hpp"
 
 namespace tessa::geometry {
 namespace {
@@ -359,18 +361,23 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
     : points_(std::move(points)), triangles_(std::move(triangles)) {
   const size_t n = triangles_.size();
   if (n >= std::numeric_limits<uint32_t>::max() / 2) {
-    throw std::invalid_argument("TriangleTree: too many triangles");
+    throw LimitError("triangle tree: " + std::to_string(n) + " triangles, more than " +
+                     std::to_string(std::numeric_limits<uint32_t>::max() / 2 - 1));
   }
   // The exact predicates are exact only inside their supported range.
-  for (const Vec3& p : points_) {
-    if (!in_supported_range(p)) {
-      throw std::invalid_argument("TriangleTree: a point is outside the predicates' range");
+  for (size_t i = 0; i < points_.size(); ++i) {
+    if (!in_supported_range(points_[i])) {
+      throw InputError("triangle tree: point " + std::to_string(i) + " " +
+                       util::format_point(points_[i]) +
+                       " is not finite or outside the exact predicates' range");
     }
   }
-  for (const Triangle& t : triangles_) {
-    for (uint32_t v : t) {
+  for (size_t i = 0; i < n; ++i) {
+    for (uint32_t v : triangles_[i]) {
       if (v >= points_.size())
-        throw std::invalid_argument("TriangleTree: vertex index out of range");
+        throw InputError("triangle tree: triangle " + std::to_string(i) + " has vertex " +
+                         std::to_string(v) + ", not below the " + std::to_string(points_.size()) +
+                         " points");
     }
   }
   if (n == 0) return;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "geometry/predicates.hpp"
+#include "tessa/error.hpp"
 
 namespace tessa::geometry {
 namespace {
@@ -220,9 +221,8 @@ TEST(TriangleTree, BuildIsBalanced) {
 }
 
 TEST(TriangleTree, RejectsBadIndices) {
-  EXPECT_THROW(TriangleTree({{0, 0, 0}, {1, 0, 0}}, {{0, 1, 2}}), std::invalid_argument);
-  EXPECT_THROW(TriangleTree({{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}}, {{0, 1, 2}}),
-               std::invalid_argument);
+  EXPECT_THROW(TriangleTree({{0, 0, 0}, {1, 0, 0}}, {{0, 1, 2}}), InputError);
+  EXPECT_THROW(TriangleTree({{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}}, {{0, 1, 2}}), InputError);
 }
 
 TEST(TriangleTree, EmptySoup) {
