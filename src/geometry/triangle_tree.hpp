@@ -95,9 +95,10 @@ class TriangleTree {
 
   // Builds the tree over the soup (indices must be < points.size() and points
   // inside the predicates' supported range, see in_supported_range; throws
-  // InputError naming the point or triangle otherwise, LimitError past 2^31 triangles). Queries are
-  // exact for query points in that range too. Top-down; leaves hold at most kLeafSize triangles.
-  // The answers do not depend on `split` (only the speed does).
+  // InputError naming the point or triangle otherwise, LimitError past 2^31
+  // triangles). Queries are exact for query points in that range too.
+  // Top-down; leaves hold at most kLeafSize triangles. The answers do not
+  // depend on `split` (only the speed does).
   TriangleTree(std::vector<Vec3> points, std::vector<Triangle> triangles,
                Split split = Split::kMedian);
 
