@@ -9,6 +9,7 @@
 set(TESSA_SRC ${PROJECT_SOURCE_DIR}/src)
 
 # The medit reader, and io::check_mesh that its meshes must pass.
-add_executable(medit_fuzz medit_fuzz.cpp ${TESSA_SRC}/io/medit_reader.cpp ${TESSA_SRC}/io/output.cpp)
+add_executable(medit_fuzz medit_fuzz.cpp ${TESSA_SRC}/io/medit_reader.cpp ${TESSA_SRC}/io/file_text.cpp
+  ${TESSA_SRC}/io/output.cpp)
 target_include_directories(medit_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/include ${TESSA_SRC})
 target_link_options(medit_fuzz PRIVATE -fsanitize=fuzzer)
