@@ -43,11 +43,11 @@ TriangleSurface read_surface(const std::string& path);
 // for every triangle. Binary OFF is refused.
 TriangleSurface read_off(const std::string& path);
 
-// STL, ASCII or binary. A file is binary when its size is exactly 84 + 50 n,
-// n the little-endian count at byte 80, unless it starts with "solid" and is
-// plain text (a text file of that size); otherwise a file starting with
-// "solid" is ASCII, and any other file is a binary one of the wrong size (an
-// error). Corners with bitwise-equal coordinates (-0.0 and 0.0 counting as
+// STL, ASCII or binary. A file is ASCII when it starts with "solid" (after
+// white space) and is text (no control byte other than white space; a binary
+// file's count and floats always have some); any other file is binary, and
+// must be exactly 84 + 50 n bytes, n the little-endian count at byte 80.
+// Corners with bitwise-equal coordinates (-0.0 and 0.0 counting as
 // equal) become one point, numbered in order of first appearance; the facet
 // normals are ignored. Patches: binary, 1 for every triangle (the attribute
 // bytes are ignored); ASCII, the number of the `solid ... endsolid` block the

@@ -27,18 +27,18 @@ TriangleSurface parse_off(std::string_view bytes, const std::string& name) {
   const auto nf = in.number<uint64_t>("the face count");
   in.number<uint64_t>("the edge count");
   in.next_line();
-  // A vertex takes at least 6 bytes ("0 0 0\n"), a face 8 ("3 0 1 2\n"):
-  // counts the rest of the file cannot hold are refused before anything is
-  // allocated for them.
+  // Each record is at least one token and its separator: counts the rest of
+  // the file cannot hold are refused before anything is allocated for them
+  // (a valid vertex takes 6 bytes, "0 0 0\n", a face 8: the arrays get room
+  // for no more than that).
   const uint64_t room = in.remaining() + 1;
-  if (nv > room / 6 || nf > room / 8 || nv * 6 + nf * 8 > room) {
-    in.fail("the counts (" + std::to_string(nv) + " vertices, " + std::to_string(nf) +
-            " faces) do not fit in the " + std::to_string(in.remaining()) +
-            " bytes after the header");
+  if (nv > room / 2 || nf > room / 2 || nv + nf > room / 2) {
+    in.fail("vertex count " + std::to_string(nv) + " and face count " + std::to_string(nf) +
+            " do not fit in the " + std::to_string(in.remaining()) + " bytes after the header");
   }
   if (nv > std::numeric_limits<uint32_t>::max()) in.fail("more than 2^32 - 1 vertices");
   SurfaceBuilder out;
-  out.reserve(size_t(nv), size_t(nf));
+  out.reserve(size_t(std::min(nv, room / 6)), size_t(std::min(nf, room / 8)));
   for (uint64_t i = 0; i < nv; ++i) {
     const std::string what = "vertex " + std::to_string(i + 1) + " of " + std::to_string(nv);
     Vec3 p;

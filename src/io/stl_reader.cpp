@@ -70,11 +70,12 @@ bool starts_with_solid(std::string_view bytes) {
   return same_word(bytes.substr(i, 5), "solid");
 }
 
-// Printable ASCII and white space only: an ASCII STL, not floats.
-bool is_plain_text(std::string_view bytes) {
+// No control byte but white space: text (UTF-8 names included), not floats,
+// whose bytes (the count's, a 0.0f's) include NUL and other control bytes.
+bool is_text(std::string_view bytes) {
   for (const char c : bytes) {
     const auto u = static_cast<unsigned char>(c);
-    if ((u < 0x20 || u > 0x7e) && !std::isspace(u)) return false;
+    if ((u < 0x20 || u == 0x7f) && !std::isspace(u)) return false;
   }
   return true;
 }
@@ -195,24 +196,20 @@ namespace io {
 
 TriangleSurface parse_stl(std::string_view bytes, const std::string& name) {
   if (bytes.empty()) fail_file(name, "empty file");
-  const bool solid = starts_with_solid(bytes);
-  if (bytes.size() >= 84) {
-    const uint64_t n = load_le<uint32_t>(bytes.data() + 80);
-    const uint64_t need = 84 + 50 * n;
-    if (bytes.size() == need && !(solid && is_plain_text(bytes))) {
-      return parse_binary(bytes, name, n);
-    }
-    if (!solid) {
-      fail_file(name, "binary STL of " + std::to_string(n) + " triangles needs " +
-                          std::to_string(need) + " bytes, the file has " +
-                          std::to_string(bytes.size()));
-    }
+  // "solid" starts many binary headers too: text decides, then the size.
+  if (starts_with_solid(bytes) && is_text(bytes)) return parse_ascii(bytes, name);
+  if (bytes.size() < 84) {
+    fail_file(name, "not an STL file (not text starting with 'solid', and " +
+                        std::to_string(bytes.size()) + " bytes, too short for binary STL)");
   }
-  if (!solid) {
-    fail_file(name, "not an STL file (no 'solid' and " + std::to_string(bytes.size()) +
-                        " bytes, too short for binary STL)");
+  const uint64_t n = load_le<uint32_t>(bytes.data() + 80);
+  const uint64_t need = 84 + 50 * n;
+  if (bytes.size() != need) {
+    fail_file(name, "binary STL of " + std::to_string(n) + " triangles needs " +
+                        std::to_string(need) + " bytes, the file has " +
+                        std::to_string(bytes.size()));
   }
-  return parse_ascii(bytes, name);
+  return parse_binary(bytes, name, n);
 }
 
 }  // namespace io
