@@ -2,6 +2,7 @@
 // the ASCII and both binary encodings. The header is read first and every
 // element count checked against the bytes after it; then the elements are
 // read in header order by one loop over a source of typed values.
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -108,7 +109,7 @@ Header read_header(io::TextCursor& in) {
       Element e;
       e.name = std::string(in.line_word());
       if (e.name.empty()) in.fail("element without a name");
-      e.count = in.line_number<uint64_t>("the count of element '" + e.name + "'");
+      e.count = in.line_number<uint64_t>("the count of element " + quoted(e.name));
       h.elements.push_back(std::move(e));
     } else if (key == "property") {
       if (h.elements.empty()) in.fail("property before any element");
@@ -138,12 +139,22 @@ Header read_header(io::TextCursor& in) {
   return h;
 }
 
+// An element's name as messages give it: as it is when it is a plain word
+// ("vertex 3 of 8"), else quoted, escapes and all (the header is the
+// file's, and the message must stay one printable line).
+std::string name_text(const std::string& name) {
+  const bool plain =
+      !name.empty() && name.size() <= 40 &&
+      std::all_of(name.begin(), name.end(), [](char c) { return c > 0x20 && c < 0x7f; });
+  return plain ? name : quoted(name);
+}
+
 // Where a value is, for the messages: record `record` (0-based) of `count`.
 struct Where {
   const Element* element = nullptr;
   uint64_t record = 0;
   std::string text() const {
-    return element->name + " " + std::to_string(record + 1) + " of " +
+    return name_text(element->name) + " " + std::to_string(record + 1) + " of " +
            std::to_string(element->count);
   }
 };
@@ -295,7 +306,7 @@ void check_counts(const Header& h, size_t body_bytes, io::TextCursor& header) {
     if (least == 0) continue;
     const uint64_t room = body_bytes + 1 - used;  // the last value may lack its separator
     if (e.count > room / least) {
-      header.fail("element '" + e.name + "' count " + std::to_string(e.count) +
+      header.fail("element " + quoted(e.name) + " count " + std::to_string(e.count) +
                   " does not fit in the " + std::to_string(body_bytes) + " bytes after the header");
     }
     used += e.count * least;
