@@ -25,13 +25,14 @@ struct TriangleSurface {
 // Reads the surface in the format its extension names (case-insensitive):
 // .off, .stl, .obj, .ply, with the reader below. Every reader throws
 // InputError with one line, "cannot read 'PATH': " followed, for the content,
-// by "line N: " (text) or the element ("triangle N: ", "face N of M: ",
-// 1-based), then what is wrong: the file cannot be opened or read, is empty,
-// has a bad header or counts that the file is too small to hold, ends early,
-// has a bad number, an index out of range, a non-finite coordinate, a face
-// with fewer than 3 vertices or a triangle that repeats a vertex index (after
-// the fan triangulation below). An unknown extension is an InputError too.
-// A file with no triangles is no error: the surface is then empty.
+// by "line N: " (text) and the record, 1-based, where there is one ("face 3
+// of 12: ", "facet 2: ", "triangle 7 of 20: " in binary STL), then what is
+// wrong: the file cannot be opened or read, is empty, has a bad header or
+// counts that the file is too small to hold, ends early, has a bad number, an
+// index out of range, a non-finite coordinate, a face with fewer than 3
+// vertices or a triangle that repeats a vertex index (after the fan
+// triangulation below). An unknown extension is an InputError too. A file
+// with no triangles is no error: the surface is then empty.
 TriangleSurface read_surface(const std::string& path);
 
 // OFF, ASCII: the header `OFF` (or `COFF`, `NOFF`, `CNOFF`: whatever follows
