@@ -133,14 +133,15 @@ size_t seed_unseen_parts(MeshComplex& complex, triangulation::Context& ctx,
     if (surface_tried.size() <= v) surface_tried.resize(tri.vertex_capacity(), 0);
     if (allow_surface && !surface_tried[v]) {
       surface_tried[v] = 1;
-      // Where the rays leave the seed's subdomain: searched out to 16 times
-      // the distance from v to its nearest neighbour (the part is about that
-      // small, or refinement would have seen it).
-      const double nearest = 4 * seed.reach;
+      // Where the rays leave the seed's subdomain: segments of 2, 4, ... 32
+      // times the distance from v to its nearest neighbour (4 reaches), the
+      // first that ends outside (the part is about that small, or
+      // refinement would have seen it).
+      const double first = 4 * seed.reach;
       bool placed = false;
       for (const Vec3& corner : corners) {
         std::optional<SurfacePoint> exit;
-        for (double r = nearest; r <= 16 * nearest && !exit; r *= 2)
+        for (double r = first; r <= 16 * first && !exit; r *= 2)
           exit = complex.domain().intersect(seed.centre, seed.centre + r * corner);
         if (!exit) continue;
         const auto r = complex.insert(ctx, exit->point, 0.0, 2, exit->patch, hint, &delta);
