@@ -300,10 +300,7 @@ uint32_t TriangleTree::sah_split(uint32_t begin, uint32_t end, int axis, const B
     if (bin_count[b]++ == 0) {
       bin_box[b] = tri_box[t];
     } else {
-      for (int k = 0; k < 3; ++k) {
-        bin_box[b].lo[k] = std::min(bin_box[b].lo[k], tri_box[t].lo[k]);
-        bin_box[b].hi[k] = std::max(bin_box[b].hi[k], tri_box[t].hi[k]);
-      }
+      extend(bin_box[b], tri_box[t]);
     }
   }
   // Sweep from the right for the suffix costs, then from the left.
@@ -315,10 +312,7 @@ uint32_t TriangleTree::sah_split(uint32_t begin, uint32_t end, int axis, const B
       if (n_acc == 0) {
         acc = bin_box[b];
       } else {
-        for (int k = 0; k < 3; ++k) {
-          acc.lo[k] = std::min(acc.lo[k], bin_box[b].lo[k]);
-          acc.hi[k] = std::max(acc.hi[k], bin_box[b].hi[k]);
-        }
+        extend(acc, bin_box[b]);
       }
       n_acc += bin_count[b];
     }
@@ -333,10 +327,7 @@ uint32_t TriangleTree::sah_split(uint32_t begin, uint32_t end, int axis, const B
       if (n_acc == 0) {
         acc = bin_box[b];
       } else {
-        for (int k = 0; k < 3; ++k) {
-          acc.lo[k] = std::min(acc.lo[k], bin_box[b].lo[k]);
-          acc.hi[k] = std::max(acc.hi[k], bin_box[b].hi[k]);
-        }
+        extend(acc, bin_box[b]);
       }
       n_acc += bin_count[b];
     }
@@ -414,9 +405,8 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
     Box cbox = {centroid[order_[task.begin]], centroid[order_[task.begin]]};
     for (uint32_t s = task.begin + 1; s < task.end; ++s) {
       const uint32_t t = order_[s];
+      extend(box, tri_box[t]);
       for (int k = 0; k < 3; ++k) {
-        box.lo[k] = std::min(box.lo[k], tri_box[t].lo[k]);
-        box.hi[k] = std::max(box.hi[k], tri_box[t].hi[k]);
         cbox.lo[k] = std::min(cbox.lo[k], centroid[t][k]);
         cbox.hi[k] = std::max(cbox.hi[k], centroid[t][k]);
       }
@@ -456,6 +446,13 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
     const Triangle& t = triangles_[order_[s]];
     corners_[s] = {points_[t[0]], points_[t[1]], points_[t[2]]};
     degenerate_[s] = collinear(corners_[s][0], corners_[s][1], corners_[s][2]) ? 1 : 0;
+  }
+}
+
+void TriangleTree::extend(Box& into, const Box& b) {
+  for (int k = 0; k < 3; ++k) {
+    into.lo[k] = std::min(into.lo[k], b.lo[k]);
+    into.hi[k] = std::max(into.hi[k], b.hi[k]);
   }
 }
 

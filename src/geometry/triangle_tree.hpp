@@ -156,6 +156,8 @@ class TriangleTree {
                      const std::vector<Vec3>& centroid, const std::vector<Box>& tri_box);
   // Bounding box of exact corner coordinates (min/max round nothing).
   static Box box_of(const std::array<Vec3, 3>& c);
+  // into becomes the box of into and b (exact: min/max round nothing).
+  static void extend(Box& into, const Box& b);
   template <typename Visit>
   void for_each_candidate_on_line(const Vec3& a, const Vec3& w, double t_max, const double* t_best,
                                   Visit&& visit) const;

@@ -5,10 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <string>
 
+#include "corpus.hpp"
 #include "io/medit_reader.hpp"
 #include "io/output.hpp"
 #include "process.hpp"
@@ -21,38 +20,8 @@ namespace {
 const std::string kBadDir = std::string(TESSA_SOURCE_DIR) + "/tests/io/bad_medit";
 const std::string kSeedDir = std::string(TESSA_SOURCE_DIR) + "/tests/fuzz/corpus/medit";
 
-// expected.tsv: file name -> the message after "cannot read 'PATH': ".
-std::map<std::string, std::string> expected_messages() {
-  std::map<std::string, std::string> out;
-  std::ifstream in(kBadDir + "/expected.tsv");
-  EXPECT_TRUE(in) << kBadDir << "/expected.tsv";
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const size_t tab = line.find('\t');
-    EXPECT_NE(tab, std::string::npos) << "expected.tsv: no tab in '" << line << "'";
-    if (tab == std::string::npos) continue;
-    EXPECT_TRUE(out.emplace(line.substr(0, tab), line.substr(tab + 1)).second)
-        << "expected.tsv lists " << line.substr(0, tab) << " twice";
-  }
-  return out;
-}
-
-// The InputError message of `read`, or why there is none.
-template <class F>
-std::string error_of(F read) {
-  try {
-    read();
-    return "(read without error)";
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("(not an InputError) ") + e.what();
-  }
-}
-
 TEST(MeditCorpus, BadFilesGiveTheirMessage) {
-  const auto expected = expected_messages();
+  const auto expected = expected_messages(kBadDir);
   EXPECT_GE(expected.size(), 20u);
   for (const auto& [name, message] : expected) {
     const std::string path = kBadDir + "/" + name;

@@ -17,6 +17,7 @@
 #include <tuple>
 #include <vector>
 
+#include "corpus.hpp"
 #include "io/surface_reader.hpp"
 #include "process.hpp"
 #include "tessa/error.hpp"
@@ -207,17 +208,6 @@ std::string to_ply(const TriangleSurface& s, const std::string& format) {
     }
   }
   return o;
-}
-
-// The InputError message of `read`, or why there is none.
-template <class F>
-std::string error_of(F read) {
-  try {
-    read();
-    return "(read without error)";
-  } catch (const InputError& e) {
-    return e.what();
-  }
 }
 
 TEST(ReadOff, RoundTrip) {
