@@ -8,6 +8,7 @@
 #include "tessa/io.hpp"
 #include "tessa/mesh.hpp"
 #include "tessa/options.hpp"
+#include "tessa/polyhedral.hpp"
 #include "tessa/shapes.hpp"
 #include "tessa/vec3.hpp"
 
