@@ -105,6 +105,12 @@ struct MeshOptions {
   OptimizeOptions optimize;
   ProgressCallback progress;
   bool validate = false;  // debug: check the triangulation after each stage
+  // Surface remeshing (the manual's "Remeshing a Polyhedral Surface"): only
+  // the facet criteria refine, no optimizer runs, and the mesh keeps the
+  // complex's triangles and their vertices, no tetrahedra. The domain's
+  // surfaces may then be open (a polyhedral domain of open surfaces has no
+  // volume at all). An empty result is a DomainError as for volumes.
+  bool surface_only = false;
 };
 
 }  // namespace tessa

@@ -601,10 +601,9 @@ std::optional<ClosestPoint> TriangleTree::closest_point(const Vec3& p) const {
   return best;
 }
 
-void TriangleTree::ray_x(const Vec3& p, bool* on_surface, int* winding, int* parity) const {
+template <typename OnCrossing>
+void TriangleTree::walk_ray_x(const Vec3& p, bool* on_surface, OnCrossing&& on_crossing) const {
   *on_surface = false;
-  *winding = 0;
-  *parity = 0;
   if (nodes_.empty()) return;
   // Every box the perturbed ray may cross contains (p.y, p.z) in its closed
   // (y, z) range and reaches x >= p.x; exact comparisons. Boxes containing p
@@ -641,12 +640,24 @@ void TriangleTree::ray_x(const Vec3& p, bool* on_surface, int* winding, int* par
       // the plane lies ahead when orient3d(c, p) has the sign -st; zero means
       // p is on the closed triangle (found above).
       const int d = orient3d(c[0], c[1], c[2], p);
-      if (d == -st) {
-        *winding += st;
-        *parity ^= 1;
-      }
+      if (d == -st) on_crossing(order_[s], st);
     }
   }
+}
+
+void TriangleTree::ray_x(const Vec3& p, bool* on_surface, int* winding, int* parity) const {
+  *winding = 0;
+  *parity = 0;
+  walk_ray_x(p, on_surface, [&](uint32_t, int st) {
+    *winding += st;
+    *parity ^= 1;
+  });
+}
+
+void TriangleTree::x_crossings(const Vec3& p, std::vector<uint32_t>& crossed) const {
+  crossed.clear();
+  bool on = false;
+  walk_ray_x(p, &on, [&](uint32_t triangle, int) { crossed.push_back(triangle); });
 }
 
 bool TriangleTree::crosses_odd(const Vec3& a, const Vec3& b) const {

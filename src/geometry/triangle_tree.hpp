@@ -134,6 +134,10 @@ class TriangleTree {
   // closed surface oriented outwards: 1 inside, 0 outside. Meaningless (any
   // value) for a point on the surface.
   int winding_number(const Vec3& p) const;
+  // The triangles side()'s perturbed ray from p crosses (in no particular
+  // order; each once), for domains that find a point's subdomain from the
+  // parity of each subdomain's boundary triangles. `crossed` is cleared first.
+  void x_crossings(const Vec3& p, std::vector<uint32_t>& crossed) const;
 
   size_t triangle_count() const { return triangles_.size(); }
   size_t node_count() const { return nodes_.size(); }
@@ -162,7 +166,10 @@ class TriangleTree {
   void for_each_candidate_on_line(const Vec3& a, const Vec3& w, double t_max, const double* t_best,
                                   Visit&& visit) const;
   std::optional<SurfaceHit> first_hit_impl(const Vec3& a, const Vec3& b, bool ray) const;
-  // side() and winding_number() share one traversal.
+  // side(), winding_number() and x_crossings() share one traversal, which
+  // calls on_crossing(triangle id, sign) for each triangle crossed.
+  template <typename OnCrossing>
+  void walk_ray_x(const Vec3& p, bool* on_surface, OnCrossing&& on_crossing) const;
   void ray_x(const Vec3& p, bool* on_surface, int* winding, int* parity) const;
 
   std::vector<Vec3> points_;

@@ -93,8 +93,43 @@ StopReason refine(std::unique_ptr<mesher::MeshComplex>& complex, const MeshCrite
   return StopReason::not_converging;
 }
 
-Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& options,
+// The surface of a mesh: its triangles, their vertices (renumbered in order
+// of first use by the triangles, then by the curve edges), its curve edges.
+void keep_surface(Mesh& m) {
+  std::vector<uint32_t> index(m.vertices.size(), UINT32_MAX);
+  Mesh s;
+  auto use = [&](uint32_t v) {
+    if (index[v] == UINT32_MAX) {
+      index[v] = uint32_t(s.vertices.size());
+      s.vertices.push_back(m.vertices[v]);
+      s.vertex_weight.push_back(m.vertex_weight[v]);
+      s.vertex_dimension.push_back(m.vertex_dimension[v]);
+      s.vertex_index.push_back(m.vertex_index[v]);
+    }
+    return index[v];
+  };
+  for (const auto& t : m.triangles) s.triangles.push_back({use(t[0]), use(t[1]), use(t[2])});
+  for (const auto& e : m.edges) s.edges.push_back({use(e[0]), use(e[1])});
+  s.triangle_patch = std::move(m.triangle_patch);
+  s.triangle_sides = std::move(m.triangle_sides);
+  s.edge_curve = std::move(m.edge_curve);
+  m.vertices = std::move(s.vertices);
+  m.vertex_weight = std::move(s.vertex_weight);
+  m.vertex_dimension = std::move(s.vertex_dimension);
+  m.vertex_index = std::move(s.vertex_index);
+  m.triangles = std::move(s.triangles);
+  m.triangle_patch = std::move(s.triangle_patch);
+  m.triangle_sides = std::move(s.triangle_sides);
+  m.edges = std::move(s.edges);
+  m.edge_curve = std::move(s.edge_curve);
+  m.tetrahedra.clear();
+  m.tetrahedron_subdomain.clear();
+}
+
+Mesh run(const Domain& domain, const MeshCriteria& asked, const MeshOptions& options,
          const Mesh* start) {
+  MeshCriteria criteria = asked;
+  if (options.surface_only) criteria.cell = CellCriteria{};
   const auto t0 = Clock::now();
   pipeline::check_criteria(criteria);
   pipeline::check_criteria_for(criteria, domain);
@@ -118,7 +153,7 @@ Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& 
   validate_if(options.validate, *complex, "refinement");
 
   std::vector<OptimizerReport> reports;
-  if (why != StopReason::cancelled) {
+  if (why != StopReason::cancelled && !options.surface_only) {
     timed(times.optimize, [&] {
       optimize::Mover mover(*complex);
       optimize::run_optimizers(mover, options.optimize, options.seed, options.progress, reports);
@@ -131,7 +166,12 @@ Mesh run(const Domain& domain, const MeshCriteria& criteria, const MeshOptions& 
   // Refinement ends "done" on an empty complex when no tetrahedron of the
   // first triangulation had its circumcentre inside (a part thinner than
   // its sample) and none was seen later: an error, never an empty mesh.
-  if (why == StopReason::done && mesh.tetrahedra.empty()) {
+  if (options.surface_only) {
+    keep_surface(mesh);
+    if (why == StopReason::done && mesh.triangles.empty())
+      throw DomainError("no facet of the mesh is on the domain's surfaces: its parts are smaller "
+                        "than its initial points resolve");
+  } else if (why == StopReason::done && mesh.tetrahedra.empty()) {
     const double h = domain.sampling_resolution();
     throw DomainError(
         "no tetrahedron of the mesh is inside the domain: its parts are thinner than its "

@@ -1,0 +1,90 @@
+// The polyhedral domain (domain layer): the oracle of triangle surfaces, behind
+// make_polyhedral_domain (include/tessa/polyhedral.hpp says what the surfaces
+// mean). One exact AABB tree over every input triangle answers the crossings
+// (first hit of a segment or ray) and, through the perturbed ray of
+// TriangleTree::x_crossings, the subdomain of a point by parity.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geometry/triangle_tree.hpp"
+#include "tessa/domain.hpp"
+#include "tessa/polyhedral.hpp"
+
+namespace tessa::domain {
+
+class PolyhedralDomain final : public Domain {
+ public:
+  explicit PolyhedralDomain(PolyhedralInput input);
+
+  Bbox bbox() const override { return box_; }
+  // Parity of the perturbed ray's crossings: per solid (closed surface) for
+  // nested surfaces, the deepest solid containing p winning; per subdomain
+  // (the triangles that have it on a side) for a complex. Throws DomainError
+  // for a non-finite point; a complex whose parities disagree at p (two
+  // subdomains claim it: the pairs given are inconsistent) too.
+  int subdomain(const Vec3& p) const override;
+  // The tree's first hit from a (smallest parameter, then smallest triangle
+  // id) and that triangle's patch. Throws DomainError for a non-finite end.
+  std::optional<SurfacePoint> intersect(const Vec3& a, const Vec3& b) const override;
+  std::optional<SurfacePoint> intersect_ray(const Vec3& origin,
+                                            const Vec3& direction) const override;
+  // The closest point of the surfaces when it is on `patch` and within
+  // `reach`; else the default search along the normal.
+  std::optional<Vec3> project(const Vec3& p, int patch, const Vec3& normal,
+                              double reach) const override;
+  // Points on the triangles, area-weighted (n in all), and at least
+  // kPointsPerComponent on every connected component (through shared points,
+  // within a surface), so that no part is missed however small. Deterministic
+  // for a seed.
+  std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const override;
+  std::pair<int, int> patch_sides(int patch) const override;
+  // Crossings are exact up to rounding: 1e-9 of the box's diagonal.
+  double error_bound() const override { return error_bound_; }
+
+  // For tests and messages.
+  size_t triangle_count() const { return triangles_.size(); }
+  int subdomain_count() const { return max_label_; }
+  int patch_count() const { return static_cast<int>(patch_pairs_.size()); }
+  const std::vector<Vec3>& points() const { return points_; }
+  const std::vector<std::array<uint32_t, 3>>& triangles() const { return triangles_; }
+  int triangle_patch(size_t t) const { return patch_[t]; }
+
+  static constexpr int kPointsPerComponent = 6;
+
+ private:
+  void merge(const std::vector<PolyhedralSurface>& surfaces);
+  void label_solids(const std::vector<PolyhedralSurface>& surfaces, bool bounded);
+  void label_complex(const std::vector<PolyhedralSurface>& surfaces);
+  void number_patches(const std::vector<int>& source_patch);
+  // The label of a point from the set of solids containing it (a bitmask
+  // over solid_of_surface_, as a sorted list of surface indices).
+  int label_of_solids(const std::vector<int>& containing) const;
+
+  std::vector<Vec3> points_;                        // merged by exact coordinates
+  std::vector<std::array<uint32_t, 3>> triangles_;  // every surface's, in order
+  std::vector<int> surface_of_;                     // per triangle: input surface
+  std::vector<std::pair<int, int>> sides_;          // per triangle: subdomain pair
+  std::vector<int> patch_;                          // per triangle: patch (>= 1)
+  std::vector<std::pair<int, int>> patch_pairs_;    // per patch - 1: sorted pair
+  std::vector<uint32_t> component_;                 // per triangle: component id
+  uint32_t component_count_ = 0;
+  std::unique_ptr<geometry::TriangleTree> tree_;
+
+  bool complex_ = false;
+  bool bounded_ = false;
+  std::vector<char> closed_;  // per surface: a solid (parity closes up)
+  std::vector<int> depth_;    // per surface: solids containing it
+  std::vector<std::string> names_;
+  int max_label_ = 0;
+  Bbox box_{};
+  double error_bound_ = 0;
+};
+
+}  // namespace tessa::domain

@@ -1,0 +1,82 @@
+// Triangle surfaces the tests share (test helper): an icosphere and a cube of
+// triangles, oriented outwards, as TriangleSurface (patch 1 everywhere).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "tessa/surface.hpp"
+#include "tessa/vec3.hpp"
+
+namespace tessa::test {
+
+// Flips the triangles whose normal ((b - a) x (c - a)) points towards centre
+// (outward normals for a surface star-shaped around centre).
+inline void orient_outward(TriangleSurface& s, const Vec3& centre) {
+  for (auto& t : s.triangles) {
+    const Vec3 n = cross(s.points[t[1]] - s.points[t[0]], s.points[t[2]] - s.points[t[0]]);
+    if (dot(n, s.points[t[0]] - centre) < 0) std::swap(t[1], t[2]);
+  }
+}
+
+// Icosahedron subdivided `levels` times (20 * 4^levels triangles), vertices
+// pushed to the sphere of that centre and radius.
+inline TriangleSurface icosphere(int levels, double radius = 1.0, Vec3 centre = {}) {
+  const double f = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriangleSurface s;
+  s.points = {{-1, f, 0},  {1, f, 0},  {-1, -f, 0}, {1, -f, 0}, {0, -1, f},  {0, 1, f},
+              {0, -1, -f}, {0, 1, -f}, {f, 0, -1},  {f, 0, 1},  {-f, 0, -1}, {-f, 0, 1}};
+  s.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (Vec3& p : s.points) p = p / norm(p);
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+    auto midpoint = [&](uint32_t a, uint32_t b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      const Vec3 m = s.points[a] + s.points[b];
+      s.points.push_back(m / norm(m));
+      return mid[key] = static_cast<uint32_t>(s.points.size() - 1);
+    };
+    std::vector<std::array<uint32_t, 3>> next;
+    for (const auto& t : s.triangles) {
+      const uint32_t a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), c = midpoint(t[2], t[0]);
+      next.push_back({t[0], a, c});
+      next.push_back({t[1], b, a});
+      next.push_back({t[2], c, b});
+      next.push_back({a, b, c});
+    }
+    s.triangles = std::move(next);
+  }
+  for (Vec3& p : s.points) p = centre + radius * p;
+  orient_outward(s, centre);
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+// The box [lo, hi], each face two triangles, oriented outwards.
+inline TriangleSurface box_surface(Vec3 lo, Vec3 hi) {
+  TriangleSurface s;
+  for (int i = 0; i < 8; ++i)
+    s.points.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  // Each face as four corners in cyclic order.
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : faces) {
+    s.triangles.push_back({uint32_t(q[0]), uint32_t(q[1]), uint32_t(q[2])});
+    s.triangles.push_back({uint32_t(q[0]), uint32_t(q[2]), uint32_t(q[3])});
+  }
+  orient_outward(s, 0.5 * (lo + hi));
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+}  // namespace tessa::test
