@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "tessa/error.hpp"
+#include "tessa/polyhedral.hpp"
 #include "tessa/shapes.hpp"
 
 namespace tessa::cli {
@@ -31,9 +32,84 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a) {
                  "surface intersection accuracy, relative to the bounding radius")
       ->capture_default_str()
       ->group(group);
+  cmd.add_option("--input", a.inputs,
+                 "triangle surface (.off, .stl, .obj, .ply); closed ones bound solids "
+                 "numbered 1, 2, ... in order, the innermost winning where they nest; repeatable")
+      ->group(group);
+  cmd.add_option("--bounding", a.bounding,
+                 "closed triangle surface bounding the domain (subdomain 1); the --input "
+                 "surfaces inside it are numbered from 2, open ones are internal patches")
+      ->group(group);
+  cmd.add_option("--sides", a.sides,
+                 "subdomain pair FRONT,BACK of each --input (in order), front being where its "
+                 "normals point: the inputs form a complex; repeatable")
+      ->group(group);
+  cmd.add_flag("--surface-only", a.surface_only,
+               "mesh the surfaces only (no volume, no optimizer): the output holds triangles; "
+               "open --input surfaces need it unless they lie inside a --bounding surface")
+      ->group(group);
 }
 
+namespace {
+
+// "a,b" -> {a, b}, both integers >= 0.
+std::pair<int, int> parse_sides(const std::string& text) {
+  const size_t comma = text.find(',');
+  auto number = [&](const std::string& part) {
+    size_t used = 0;
+    int v = -1;
+    try {
+      v = std::stoi(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size() || v < 0)
+      throw InputError("--sides takes two subdomain numbers >= 0 as FRONT,BACK, not '" + text +
+                       "'");
+    return v;
+  };
+  if (comma == std::string::npos)
+    throw InputError("--sides takes two subdomain numbers >= 0 as FRONT,BACK, not '" + text +
+                     "'");
+  return {number(text.substr(0, comma)), number(text.substr(comma + 1))};
+}
+
+BuiltDomain build_polyhedral(const DomainArgs& a) {
+  if (!a.shape.empty() || !a.functions.empty())
+    throw InputError("give --input/--bounding or --shape/--function, not both");
+  if (!a.sides.empty() && a.sides.size() != a.inputs.size())
+    throw InputError("--sides gives the subdomain pair of each --input: " +
+                     std::to_string(a.sides.size()) + " pairs for " +
+                     std::to_string(a.inputs.size()) + " inputs");
+  if (!a.sides.empty() && !a.bounding.empty())
+    throw InputError("--sides makes the inputs a complex, which takes no --bounding surface");
+  if (!a.sign_vectors.empty()) throw InputError("--sign-vector needs --function");
+  if (!a.center.empty() || (a.radius_flag && a.radius_flag->count() > 0))
+    throw InputError("--bounding-radius and --center bound functions; a surface bounds itself");
+  BuiltDomain d;
+  PolyhedralInput in;
+  in.complex = !a.sides.empty();
+  auto load = [&](const std::string& path) {
+    PolyhedralSurface s;
+    s.surface = read_surface(path);
+    s.name = path;
+    d.surfaces.push_back(s.surface);
+    return s;
+  };
+  if (!a.bounding.empty()) in.bounding.push_back(load(a.bounding));
+  for (size_t i = 0; i < a.inputs.size(); ++i) {
+    in.surfaces.push_back(load(a.inputs[i]));
+    if (in.complex) in.surfaces.back().sides = parse_sides(a.sides[i]);
+  }
+  d.domain = make_polyhedral_domain(std::move(in));
+  return d;
+}
+
+}  // namespace
+
 BuiltDomain build_domain(const DomainArgs& a) {
+  if (!a.inputs.empty() || !a.bounding.empty()) return build_polyhedral(a);
+  if (!a.sides.empty()) throw InputError("--sides needs --input surfaces");
   std::vector<ImplicitFunction> fs;
   std::vector<std::string> signs = a.sign_vectors;
   BoundingSphere sphere{{0, 0, 0}, 2.0};
@@ -57,7 +133,6 @@ BuiltDomain build_domain(const DomainArgs& a) {
   d.domain = fs.size() == 1 && signs.empty()
                  ? make_implicit_domain(fs[0], sphere, a.relative_error)
                  : make_multi_domain(fs, sphere, signs, a.relative_error);
-  d.sphere = sphere;
   return d;
 }
 

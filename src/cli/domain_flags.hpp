@@ -1,6 +1,7 @@
 // The domain flags of `tessa mesh` and `tessa optimize` (CLI layer): a
 // built-in shape or implicit functions given as expressions, sign vectors,
-// the bounding sphere; and the domain they describe.
+// the bounding sphere, or triangle surfaces (inputs, a bounding surface,
+// subdomain pairs of a complex); and the domain they describe.
 #pragma once
 
 #include <memory>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "tessa/domain.hpp"
+#include "tessa/surface.hpp"
 
 namespace CLI {
 class App;
@@ -23,6 +25,10 @@ struct DomainArgs {
   double radius = 0, relative_error = 1e-3;
   std::vector<double> center;
   const CLI::Option* radius_flag = nullptr;  // given: the radius replaces the shape's
+  std::vector<std::string> inputs;           // triangle surfaces
+  std::string bounding;                      // a bounding triangle surface
+  std::vector<std::string> sides;            // "a,b" per input: a complex
+  bool surface_only = false;
 };
 
 // Adds the domain flags, bound to `a`, to the command (group "Domain").
@@ -30,15 +36,19 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a);
 
 struct BuiltDomain {
   std::unique_ptr<Domain> domain;
-  BoundingSphere sphere;  // the domain's; default sizes are relative to it
+  // The surfaces read (bounding first), for the report's distance to them.
+  std::vector<TriangleSurface> surfaces;
 };
 
 // The domain the flags describe: the shape (default: the built-in sphere) or
 // the functions, in the shape's bounding sphere (for functions: radius 2 at
-// the origin) unless --bounding-radius or --center say otherwise. Throws
-// InputError for both --shape and --function, an unknown shape, a bad
-// expression or a --center that is not three numbers; DomainError (from the
-// library) for bad sign vectors, sphere or relative error.
+// the origin) unless --bounding-radius or --center say otherwise; or the
+// polyhedral domain of the --input and --bounding surfaces (a complex with
+// --sides). Throws InputError for both --shape and --function, an unknown
+// shape, a bad expression, a --center that is not three numbers, an
+// unreadable surface, --sides that do not match the inputs, a bounding surface
+// without inputs' flags that make sense; DomainError (from the library) for
+// bad sign vectors, sphere or relative error.
 BuiltDomain build_domain(const DomainArgs& a);
 
 }  // namespace tessa::cli

@@ -40,6 +40,20 @@ Manifold manifold_option(const std::string& text) {
   return Manifold::non_manifold;
 }
 
+// --surface-only meshes no volume and runs no optimizer: a flag for either
+// would do nothing.
+void surface_only_flags(const MeshArgs& a) {
+  const OptimizerArgs& z = a.optimizers;
+  for (const auto& [on, flag] : {std::pair{z.odt, "--odt"}, std::pair{z.lloyd, "--lloyd"},
+                                 std::pair{z.perturb, "--perturb"}, std::pair{z.exude, "--exude"}})
+    if (on) throw InputError(std::string("--surface-only runs no optimizer: drop ") + flag);
+  for (const OptimizerArgs::Param& p : z.params)
+    if (p.option->count() > 0)
+      throw InputError(p.option->get_name() + " has no effect: --surface-only runs no optimizer");
+  if (a.criteria.cell_size_flag && a.criteria.cell_size_flag->count() > 0)
+    throw InputError(flag_name("cell_size") + " has no effect: --surface-only meshes no volume");
+}
+
 int run_mesh(const MeshArgs& a) {
   if (a.list_shapes) {
     print_shape_list();
@@ -47,6 +61,8 @@ int run_mesh(const MeshArgs& a) {
   }
   MeshOptions o;
   o.optimize = optimize_options(a.optimizers);  // before any work: a bad switch fails at once
+  o.surface_only = a.domain.surface_only;
+  if (o.surface_only) surface_only_flags(a);
   const BuiltDomain dom = build_domain(a.domain);
   const MeshCriteria c = mesh_criteria(a.criteria, *dom.domain);
   o.seed = a.seed;
@@ -73,7 +89,8 @@ int run_mesh(const MeshArgs& a) {
 
 Subcommand add_mesh_command(CLI::App& app) {
   auto a = std::make_shared<MeshArgs>();
-  CLI::App* mesh = app.add_subcommand("mesh", "mesh a built-in shape or implicit functions");
+  CLI::App* mesh =
+      app.add_subcommand("mesh", "mesh a built-in shape, implicit functions or triangle surfaces");
   mesh->footer(
       "Examples:\n"
       "  tessa mesh --shape sphere --facet-size 0.05 --cell-size 0.05 -o sphere.mesh\n"
@@ -81,10 +98,13 @@ Subcommand add_mesh_command(CLI::App& app) {
       "  tessa mesh --function \"(sqrt(x^2+y^2)-1)^2+z^2-0.1\" --function \"x^2+y^2+z^2-1.2\" \\\n"
       "             --sign-vector -+ --sign-vector +- --sign-vector -- -o pair.msh\n"
       "  tessa mesh --shape torus --odt --odt-max-iterations 20 --perturb-time-limit 10 -o t.vtu\n"
+      "  tessa mesh --input elephant.off --facet-size 0.05 --facet-distance 0.004 -o e.mesh\n"
+      "  tessa mesh --input part.stl --surface-only --facet-size 2 -o part.off\n"
       "Without any size, distance or cell size, facet and cell sizes default to the bounding\n"
       "radius / 20 and the facet distance to radius / 200.\n"
       "The domain is where the function is negative; with several functions a sign vector\n"
-      "('-' where function i is negative) names each subdomain. The output format follows\n"
+      "('-' where function i is negative) names each subdomain. Closed --input surfaces bound\n"
+      "solids numbered 1, 2, ... (docs/surfaces.md). The output format follows\n"
       "the extension: .mesh (medit), .vtu, .msh (Gmsh 4.1), .off (boundary surface).\n"
       "After refinement the sliver perturber and the sliver exuder run unless --no-perturb,\n"
       "--no-exude or --no-optimize; --odt and --lloyd add a smoother before them. With both\n"

@@ -32,6 +32,8 @@ int run_optimize(const OptimizeArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   // Every argument is checked before the work starts.
   const OptimizeOptions options = optimize_options(a.optimizers);
+  if (a.domain.surface_only)
+    throw InputError("--surface-only has no effect: tessa optimize moves the vertices of a volume");
   const BuiltDomain dom = build_domain(a.domain);
   Mesh mesh = read_medit(a.input);
   const auto t1 = std::chrono::steady_clock::now();
