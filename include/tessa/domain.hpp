@@ -169,4 +169,27 @@ std::unique_ptr<Domain> make_multi_domain(std::vector<ImplicitFunction> function
 std::unique_ptr<Domain> make_labeled_domain(LabelingFunction label, BoundingSphere sphere,
                                             double relative_error = 1e-3);
 
+// One part of a hybrid domain, its subdomains renumbered as label_offset + s.
+struct DomainPart {
+  std::shared_ptr<const Domain> domain;
+  int label_offset = 0;
+};
+
+// A domain made of other domains (the manual's "Construction of a Hybrid
+// Domain": an implicit sphere and a polyhedral cube). A point belongs to the
+// first part, in list order, that has it inside (subdomain > 0), and takes
+// that subdomain plus the part's offset; 0 when no part has it. Crossings are
+// found between the hybrid's own labels (a segment whose ends have one label
+// crosses nothing: crossings_follow_labels() is true), by bisection down to
+// relative_error times the half-diagonal of the parts' joint box, and then
+// placed on the part surface that the final bracket crosses, when a part
+// sees one there. Patches are numbered from the two labels as for the
+// function domains (hi*(hi-1)/2 + lo + 1). Initial points: the parts' own,
+// kept where the hybrid's label changes across them. Thread-safe when the
+// parts are. Throws DomainError for no part, an empty part, a negative offset
+// or a relative error that is not positive and finite; a label above 65535
+// at a point makes that query throw DomainError.
+std::unique_ptr<Domain> make_hybrid_domain(std::vector<DomainPart> parts,
+                                           double relative_error = 1e-3);
+
 }  // namespace tessa

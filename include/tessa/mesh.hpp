@@ -59,7 +59,8 @@ struct RefinementStats {
   // refusals at one version of the cell (the facets could not be refined).
   size_t encroachment_refusals = 0, forced_cell_centres = 0;
   // Refinement points at an existing vertex (not inserted: the element stays
-  // as it is, unrefined), per kind.
+  // as it is, unrefined), per kind; for facets also those nearer a vertex than
+  // 1e-9 of the domain box's diagonal.
   size_t duplicate_facet_centres = 0, duplicate_cell_centres = 0;
   size_t hidden_points = 0;    // refinement points hidden by weighted vertices (not inserted)
   size_t hidden_vertices = 0;  // vertices that an inserted point hid (they left the mesh)

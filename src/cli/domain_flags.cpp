@@ -4,6 +4,8 @@
 #include "domain_flags.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <memory>
 
 #include "tessa/error.hpp"
 #include "tessa/polyhedral.hpp"
@@ -74,17 +76,21 @@ std::pair<int, int> parse_sides(const std::string& text) {
   return {number(text.substr(0, comma)), number(text.substr(comma + 1))};
 }
 
+BuiltDomain build_implicit(const DomainArgs& a);
+
+// The surfaces' domain; with --shape or --function too, the hybrid of the
+// surfaces (first) and the functions, whose subdomains are numbered after
+// the surfaces'.
 BuiltDomain build_polyhedral(const DomainArgs& a) {
-  if (!a.shape.empty() || !a.functions.empty())
-    throw InputError("give --input/--bounding or --shape/--function, not both");
   if (!a.sides.empty() && a.sides.size() != a.inputs.size())
     throw InputError("--sides gives the subdomain pair of each --input: " +
                      std::to_string(a.sides.size()) + " pairs for " +
                      std::to_string(a.inputs.size()) + " inputs");
   if (!a.sides.empty() && !a.bounding.empty())
     throw InputError("--sides makes the inputs a complex, which takes no --bounding surface");
-  if (!a.sign_vectors.empty()) throw InputError("--sign-vector needs --function");
-  if (!a.center.empty() || (a.radius_flag && a.radius_flag->count() > 0))
+  const bool hybrid = !a.shape.empty() || !a.functions.empty();
+  if (!hybrid && !a.sign_vectors.empty()) throw InputError("--sign-vector needs --function");
+  if (!hybrid && (!a.center.empty() || (a.radius_flag && a.radius_flag->count() > 0)))
     throw InputError("--bounding-radius and --center bound functions; a surface bounds itself");
   BuiltDomain d;
   PolyhedralInput in;
@@ -101,7 +107,17 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
     in.surfaces.push_back(load(a.inputs[i]));
     if (in.complex) in.surfaces.back().sides = parse_sides(a.sides[i]);
   }
+  int labels = int(in.bounding.size() + in.surfaces.size());
+  if (in.complex) {
+    labels = 0;
+    for (const auto& s : in.surfaces) labels = std::max({labels, s.sides.first, s.sides.second});
+  }
   d.domain = make_polyhedral_domain(std::move(in));
+  if (!hybrid) return d;
+  std::vector<DomainPart> parts;
+  parts.push_back({std::shared_ptr<const Domain>(std::move(d.domain)), 0});
+  parts.push_back({std::shared_ptr<const Domain>(build_implicit(a).domain), labels});
+  d.domain = make_hybrid_domain(std::move(parts), a.relative_error);
   return d;
 }
 
@@ -110,6 +126,12 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
 BuiltDomain build_domain(const DomainArgs& a) {
   if (!a.inputs.empty() || !a.bounding.empty()) return build_polyhedral(a);
   if (!a.sides.empty()) throw InputError("--sides needs --input surfaces");
+  return build_implicit(a);
+}
+
+namespace {
+
+BuiltDomain build_implicit(const DomainArgs& a) {
   std::vector<ImplicitFunction> fs;
   std::vector<std::string> signs = a.sign_vectors;
   BoundingSphere sphere{{0, 0, 0}, 2.0};
@@ -135,5 +157,7 @@ BuiltDomain build_domain(const DomainArgs& a) {
                  : make_multi_domain(fs, sphere, signs, a.relative_error);
   return d;
 }
+
+}  // namespace
 
 }  // namespace tessa::cli

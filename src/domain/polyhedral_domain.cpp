@@ -219,6 +219,8 @@ void PolyhedralDomain::merge(const std::vector<PolyhedralSurface>& surfaces) {
   const double diagonal = norm(box_.max - box_.min);
   if (!(diagonal > 0)) throw InputError("the surfaces' points all coincide");
   error_bound_ = 1e-9 * diagonal;
+  const Vec3 margin{1e-6 * diagonal, 1e-6 * diagonal, 1e-6 * diagonal};
+  clip_box_ = {box_.min - margin, box_.max + margin};
 }
 
 int PolyhedralDomain::label_of_solids(const std::vector<int>& containing) const {
@@ -411,7 +413,35 @@ std::optional<SurfacePoint> PolyhedralDomain::intersect(const Vec3& a, const Vec
   if (!is_finite(a) || !is_finite(b))
     throw DomainError("segment query with a non-finite end " + util::format_point(a) + " - " +
                       util::format_point(b));
-  const auto hit = tree_->first_hit(a, b);
+  // The part of the segment in the box (a little enlarged): a label point
+  // can be far away (the circumcentre of a nearly flat tetrahedron outside a
+  // planar face is at 1e18), and a hit computed along a segment that long
+  // is off by its length times the rounding unit. Each clipped end is
+  // computed from the segment's end nearer to it, with its parameter measured
+  // from that end, so it is as accurate as the nearer end's distance allows.
+  double ta0 = 0, ta1 = 1, tb0 = 0, tb1 = 1;  // from a towards b, from b towards a
+  for (int i = 0; i < 3; ++i) {
+    const double lo = clip_box_.min[i], hi = clip_box_.max[i];
+    const double da = b[i] - a[i];
+    if (da == 0) {
+      if (a[i] < lo || a[i] > hi) return std::nullopt;
+      continue;
+    }
+    double s0 = (lo - a[i]) / da, s1 = (hi - a[i]) / da;
+    if (s0 > s1) std::swap(s0, s1);
+    ta0 = std::max(ta0, s0);
+    ta1 = std::min(ta1, s1);
+    double u0 = (lo - b[i]) / -da, u1 = (hi - b[i]) / -da;
+    if (u0 > u1) std::swap(u0, u1);
+    tb0 = std::max(tb0, u0);
+    tb1 = std::min(tb1, u1);
+  }
+  if (ta0 > ta1 || tb0 > tb1) return std::nullopt;
+  // First box point from a = a + ta0 (b - a) = b + tb1 (a - b); last = a + ta1 (b - a)
+  // = b + tb0 (a - b).
+  const Vec3 p = ta0 == 0 ? a : ta0 <= 0.5 ? a + ta0 * (b - a) : b + tb1 * (a - b);
+  const Vec3 q = tb0 == 0 ? b : tb0 <= 0.5 ? b + tb0 * (a - b) : a + ta1 * (b - a);
+  const auto hit = tree_->first_hit(p, q);
   if (!hit) return std::nullopt;
   return SurfacePoint{hit->point, patch_[hit->triangle]};
 }

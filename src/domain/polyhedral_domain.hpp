@@ -31,7 +31,8 @@ class PolyhedralDomain final : public Domain {
   // subdomains claim it: the pairs given are inconsistent) too.
   int subdomain(const Vec3& p) const override;
   // The tree's first hit from a (smallest parameter, then smallest triangle
-  // id) and that triangle's patch. Throws DomainError for a non-finite end.
+  // id) and that triangle's patch, on the part of the segment inside the box.
+  // Throws DomainError for a non-finite end.
   std::optional<SurfacePoint> intersect(const Vec3& a, const Vec3& b) const override;
   std::optional<SurfacePoint> intersect_ray(const Vec3& origin,
                                             const Vec3& direction) const override;
@@ -84,6 +85,7 @@ class PolyhedralDomain final : public Domain {
   std::vector<std::string> names_;
   int max_label_ = 0;
   Bbox box_{};
+  Bbox clip_box_{};  // box_ with a margin of 1e-6 of its diagonal
   double error_bound_ = 0;
 };
 

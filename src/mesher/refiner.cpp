@@ -43,7 +43,11 @@ Refiner::Refiner(MeshComplex& complex, const MeshCriteria& criteria, const MeshO
       options_(options),
       facet_test_(criteria.facet, complex.domain().error_bound()),
       cell_test_(criteria.cell),
-      start_(std::chrono::steady_clock::now()) {}
+      start_(std::chrono::steady_clock::now()) {
+  const Bbox box = complex.domain().bbox();
+  const double d = kMinSeparation * norm(box.max - box.min);
+  min_separation2_ = d * d;
+}
 
 namespace {
 
@@ -123,7 +127,24 @@ void Refiner::queue(const ComplexDelta& delta) {
 
 void Refiner::refine_facet(TetId t, const FacetInfo& info, RefinementStats& stats) {
   delta_.clear();
-  const auto r = c_.insert(ctx_, info.center, 0.0, 2, info.patch, t, &delta_);
+  // A surface centre closer to a vertex than kMinSeparation of the domain's
+  // size is no refinement: it comes from circumcentres of elements whose
+  // vertices are that close already (where a sharp crease of a triangle
+  // surface attracts the points), and inserting it starts a chain of points
+  // an ulp apart. The nearest vertex of the new point is a vertex of its
+  // cavity (it is joined to the point in the new Delaunay triangulation).
+  const Triangulation::CavityFilter apart = [&](std::span<const TetId> cavity) {
+    for (TetId c : cavity) {
+      for (int k = 0; k < 4; ++k) {
+        const VertexId v = tri_.vertex(c, k);
+        if (v != triangulation::kGhost &&
+            squared_distance(tri_.point(v), info.center) < min_separation2_)
+          return false;
+      }
+    }
+    return true;
+  };
+  const auto r = c_.insert(ctx_, info.center, 0.0, 2, info.patch, t, &delta_, &apart);
   switch (r.status) {
     case InsertStatus::inserted:
       ++insertions_;
@@ -132,6 +153,7 @@ void Refiner::refine_facet(TetId t, const FacetInfo& info, RefinementStats& stat
       queue(delta_);
       break;
     case InsertStatus::duplicate:
+    case InsertStatus::rejected:
       ++stats.duplicate_facet_centres;
       break;
     default:

@@ -68,6 +68,11 @@ class Refiner {
   std::vector<char> surface_tried_, volume_tried_;
   std::chrono::steady_clock::time_point start_;
   size_t insertions_ = 0;
+  // Squared kMinSeparation times the domain box's diagonal (refine_facet).
+  double min_separation2_ = 0;
+
+ public:
+  static constexpr double kMinSeparation = 1e-9;
 };
 
 }  // namespace tessa::mesher

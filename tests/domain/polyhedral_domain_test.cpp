@@ -88,6 +88,27 @@ TEST(PolyhedralDomain, NestedSpheresTakeTheInnermostLabel) {
   EXPECT_FALSE(d.crossings_follow_labels());
 }
 
+// Regression: the circumcentre of a nearly flat tetrahedron outside a planar
+// face is at about 1e18, and a dual segment from there was hit at a point off
+// by thousands (its length times the rounding unit), snapped to some vertex of
+// the input: on the manual's polyhedral complex, refinement then put points
+// an ulp apart along an edge without end. The segment is clipped to the box.
+TEST(PolyhedralDomain, HitFromAFarEndIsAccurate) {
+  PolyhedralInput in;
+  in.surfaces.push_back(named(box_surface({0, 0, 0}, {1, 1, 1}), "box"));
+  const PolyhedralDomain d(in);
+  const Vec3 far{-9e18, 0.3, -6e16}, near{0.6, 0.4, 0.5};
+  const auto hit = d.intersect(far, near);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->point.x, 0.0);
+  // On the line from near towards far: y and z move by 1/90 and 1/150 of x.
+  const Vec3 dir = far - near;
+  const double s = (hit->point.x - near.x) / dir.x;
+  EXPECT_NEAR(hit->point.y, near.y + s * dir.y, 1e-12);
+  EXPECT_NEAR(hit->point.z, near.z + s * dir.z, 1e-12);
+  EXPECT_FALSE(d.intersect(far, {-1, 0.5, 0.5}));  // the part in the box misses it
+}
+
 TEST(PolyhedralDomain, OrientationDoesNotMatterAndSamePointsMerge) {
   TriangleSurface s = icosphere(2);
   for (size_t t = 0; t < s.triangles.size(); t += 3) std::swap(s.triangles[t][1], s.triangles[t][2]);
@@ -324,6 +345,35 @@ TEST(PolyhedralMesh, SameSeedSameMesh) {
   EXPECT_EQ(a.vertices.size(), b.vertices.size());
   EXPECT_TRUE(a.vertices == b.vertices);
   EXPECT_TRUE(a.tetrahedra == b.tetrahedra);
+}
+
+// The manual's hybrid domain: a polyhedral cube [0, 1.2]^3 (subdomain 1, it
+// comes first) and the implicit unit sphere (its subdomain 1, offset to 2).
+TEST(HybridDomain, CubeBeforeSphere) {
+  PolyhedralInput cube;
+  cube.surfaces.push_back(named(box_surface({0, 0, 0}, {1.2, 1.2, 1.2}), "cube"));
+  std::vector<DomainPart> parts;
+  parts.push_back({std::shared_ptr<const Domain>(make_polyhedral_domain(cube)), 0});
+  parts.push_back({std::shared_ptr<const Domain>(make_implicit_domain(
+                       [](const Vec3& p) { return dot(p, p) - 1; }, {{0, 0, 0}, 2.0})),
+                   1});
+  const auto d = make_hybrid_domain(parts);
+  EXPECT_EQ(d->subdomain({0.5, 0.5, 0.5}), 1);
+  EXPECT_EQ(d->subdomain({1.1, 1.1, 1.1}), 1);
+  EXPECT_EQ(d->subdomain({-0.5, 0, 0}), 2);
+  EXPECT_EQ(d->subdomain({-1.5, 0, 0}), 0);
+  // The sphere's surface inside the cube is no surface of the hybrid.
+  EXPECT_FALSE(d->intersect({0.1, 0.1, 0.1}, {1.1, 1.1, 1.0}));
+  const auto hit = d->intersect({-0.5, 0.5, 0.5}, {0.5, 0.5, 0.5});
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->point.x, 0.0, 1e-12);  // on the cube's face, not the bracket's middle
+  EXPECT_EQ(d->patch_sides(hit->patch), std::make_pair(1, 2));
+  const Mesh m = make_mesh(*d, sphere_criteria(0.15), {});
+  const auto v = volumes(m);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_NEAR(v.at(1), 1.2 * 1.2 * 1.2, 0.03);
+  EXPECT_NEAR(v.at(2), 7.0 / 8.0 * ball(1), 0.05 * ball(1));
+  EXPECT_THROW(make_hybrid_domain({}), DomainError);
 }
 
 }  // namespace
