@@ -447,6 +447,7 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
     corners_[s] = {points_[t[0]], points_[t[1]], points_[t[2]]};
     degenerate_[s] = collinear(corners_[s][0], corners_[s][1], corners_[s][2]) ? 1 : 0;
   }
+  build_expansions();
 }
 
 void TriangleTree::extend(Box& into, const Box& b) {
@@ -670,6 +671,174 @@ int TriangleTree::winding_number(const Vec3& p) const {
   int winding = 0, parity = 0;
   ray_x(p, &on, &winding, &parity);
   return winding;
+}
+
+namespace {
+
+constexpr double kFourPi = 4.0 * 3.14159265358979323846;
+
+// Signed solid angle of the triangle c at p (Van Oosterom & Strackee 1983):
+// tan(omega / 2) = det[a b d] / (|a||b||d| + (a.b)|d| + (a.d)|b| + (b.d)|a|)
+// with a, b, d the corners relative to p; atan2 keeps the quadrant, so omega
+// spans (-2 pi, 2 pi]. 0 at a corner or in the triangle's plane.
+double solid_angle(const Vec3& p, const std::array<Vec3, 3>& c) {
+  const Vec3 a = c[0] - p, b = c[1] - p, d = c[2] - p;
+  const double la = norm(a), lb = norm(b), ld = norm(d);
+  const double det = dot(a, cross(b, d));
+  const double den = la * lb * ld + dot(a, b) * ld + dot(a, d) * lb + dot(b, d) * la;
+  return 2.0 * std::atan2(det, den);
+}
+
+// moment += u v^T (row-major).
+void add_outer(std::array<double, 9>& moment, const Vec3& u, const Vec3& v) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) moment[3 * i + j] += u[i] * v[j];
+  }
+}
+
+// The symmetric pairs (j, k), j <= k, in the order of Expansion::second.
+constexpr int kPairJ[6] = {0, 0, 0, 1, 1, 2}, kPairK[6] = {0, 1, 2, 1, 2, 2};
+constexpr int kPair[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+
+// second[6i + jk] += a_i q_jk for a symmetric q given by its six pairs.
+void add_second(std::array<double, 18>& second, const Vec3& a, const std::array<double, 6>& q) {
+  for (int i = 0; i < 3; ++i) {
+    for (int jk = 0; jk < 6; ++jk) second[6 * i + jk] += a[i] * q[jk];
+  }
+}
+
+// Mean of d d^T over the triangle with corners u (relative to the centre):
+// (sum_a u_a u_a^T + s s^T) / 12 with s = u_0 + u_1 + u_2 (exact for the
+// linear parametrization; a point triangle gives u u^T).
+std::array<double, 6> mean_outer(const std::array<Vec3, 3>& u) {
+  const Vec3 s = u[0] + u[1] + u[2];
+  std::array<double, 6> q{};
+  for (int jk = 0; jk < 6; ++jk) {
+    const int j = kPairJ[jk], k = kPairK[jk];
+    q[jk] = (u[0][j] * u[0][k] + u[1][j] * u[1][k] + u[2][j] * u[2][k] + s[j] * s[k]) / 12.0;
+  }
+  return q;
+}
+
+}  // namespace
+
+void TriangleTree::build_expansions() {
+  // Children come after their parent in nodes_, so one backward pass sees
+  // both children of an inner node done. Leaves sum their triangles; an inner
+  // node shifts its children's moments to its own centre (d = d_child + t,
+  // t = c_child - c): sum a d^T = M_child + N t^T and
+  // sum a d_j d_k = S_child + M_ij t_k + M_ik t_j + N_i t_j t_k.
+  expansion_.assign(nodes_.size(), Expansion{});
+  std::vector<double> area(nodes_.size(), 0.0);  // unsigned, weighs the centres
+  for (size_t k = nodes_.size(); k-- > 0;) {
+    const Node& node = nodes_[k];
+    Expansion& e = expansion_[k];
+    const Vec3 box_centre = 0.5 * (node.box.lo + node.box.hi);
+    if (node.count > 0) {
+      Vec3 weighted{0, 0, 0};
+      for (uint32_t s = node.first; s < node.first + node.count; ++s) {
+        const auto& c = corners_[s];
+        const Vec3 a = 0.5 * cross(c[1] - c[0], c[2] - c[0]);
+        const double len = norm(a);
+        e.dipole += a;
+        area[k] += len;
+        weighted += (len / 3.0) * (c[0] + c[1] + c[2]);
+      }
+      e.centre = area[k] > 0.0 ? weighted / area[k] : box_centre;
+      for (uint32_t s = node.first; s < node.first + node.count; ++s) {
+        const auto& c = corners_[s];
+        const Vec3 a = 0.5 * cross(c[1] - c[0], c[2] - c[0]);
+        const std::array<Vec3, 3> u = {c[0] - e.centre, c[1] - e.centre, c[2] - e.centre};
+        add_outer(e.moment, a, (u[0] + u[1] + u[2]) / 3.0);
+        add_second(e.second, a, mean_outer(u));
+        for (const Vec3& v : u) e.radius = std::max(e.radius, norm(v));
+      }
+      continue;
+    }
+    const double al = area[node.first], ar = area[node.first + 1];
+    area[k] = al + ar;
+    const Expansion& l = expansion_[node.first];
+    const Expansion& r = expansion_[node.first + 1];
+    e.centre = area[k] > 0.0 ? (al * l.centre + ar * r.centre) / area[k] : box_centre;
+    double from_children = 0.0;
+    for (const Expansion* child : {&l, &r}) {
+      const Vec3 t = child->centre - e.centre;
+      e.dipole += child->dipole;
+      for (int i = 0; i < 9; ++i) e.moment[i] += child->moment[i];
+      add_outer(e.moment, child->dipole, t);
+      for (int i = 0; i < 3; ++i) {
+        for (int jk = 0; jk < 6; ++jk) {
+          const int j = kPairJ[jk], kk = kPairK[jk];
+          e.second[6 * i + jk] += child->second[6 * i + jk] + child->moment[3 * i + j] * t[kk] +
+                                  child->moment[3 * i + kk] * t[j] +
+                                  child->dipole[i] * t[j] * t[kk];
+        }
+      }
+      from_children = std::max(from_children, child->radius + norm(t));
+    }
+    // The children's spheres bound the corners, and so does the box (its
+    // farthest corner from the centre); the smaller bound is kept.
+    Vec3 far{0, 0, 0};
+    for (int i = 0; i < 3; ++i) {
+      far[i] = std::max(e.centre[i] - node.box.lo[i], node.box.hi[i] - e.centre[i]);
+    }
+    e.radius = std::min(from_children, norm(far));
+  }
+}
+
+double TriangleTree::generalized_winding_number(const Vec3& p, double accuracy) const {
+  if (nodes_.empty()) return 0.0;
+  // Compared squared; infinity * 0 is NaN and never compares greater, so an
+  // infinite accuracy descends everywhere.
+  const double beta = accuracy < 1.0 ? 1.0 : accuracy;
+  const double beta2 = beta * beta;
+  double omega = 0.0;  // sum of solid angles
+  std::vector<uint32_t> stack;
+  stack.reserve(2 * static_cast<size_t>(depth_) + 2);
+  stack.push_back(0);
+  while (!stack.empty()) {
+    const uint32_t id = stack.back();
+    stack.pop_back();
+    const Expansion& e = expansion_[id];
+    const Vec3 r = e.centre - p;  // from p to the sources
+    const double d2 = squared_norm(r);
+    if (d2 > beta2 * (e.radius * e.radius) && d2 > 0.0) {
+      // Each area element a at x contributes a.g(x - p), g(r) = r / |r|^3;
+      // Taylor in d = x - centre about r = centre - p, with the moments:
+      // N.g + M_ij dg_i/dr_j + S_ijk d2g_i/dr_j dr_k / 2, where
+      // dg_i/dr_j = delta_ij / |r|^3 - 3 r_i r_j / |r|^5 and
+      // d2g_i/dr_j dr_k = -3 (delta_ij r_k + delta_ik r_j + delta_jk r_i) / |r|^5
+      //                   + 15 r_i r_j r_k / |r|^7.
+      const double inv2 = 1.0 / d2, inv3 = inv2 / std::sqrt(d2);
+      const auto& m = e.moment;
+      const auto& q = e.second;
+      double rmr = 0.0, a = 0.0, b = 0.0, c = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        rmr += r[i] * (m[3 * i] * r[0] + m[3 * i + 1] * r[1] + m[3 * i + 2] * r[2]);
+        const double* qi = &q[6 * i];
+        for (int k = 0; k < 3; ++k) a += r[k] * qi[kPair[i][k]];
+        b += r[i] * (qi[0] + qi[3] + qi[5]);
+        const double rqr = qi[0] * r[0] * r[0] + qi[3] * r[1] * r[1] + qi[5] * r[2] * r[2] +
+                           2.0 * (qi[1] * r[0] * r[1] + qi[2] * r[0] * r[2] + qi[4] * r[1] * r[2]);
+        c += r[i] * rqr;
+      }
+      const double order0 = dot(e.dipole, r);
+      const double order1 = (m[0] + m[4] + m[8]) - 3.0 * rmr * inv2;
+      const double order2 = 0.5 * (-3.0 * (2.0 * a + b) + 15.0 * c * inv2) * inv2;
+      omega += (order0 + order1 + order2) * inv3;
+      continue;
+    }
+    const Node& node = nodes_[id];
+    if (node.count > 0) {
+      for (uint32_t s = node.first; s < node.first + node.count; ++s) {
+        omega += solid_angle(p, corners_[s]);
+      }
+      continue;
+    }
+    stack.push_back(node.first + 1);
+    stack.push_back(node.first);
+  }
+  return omega / kFourPi;
 }
 
 }  // namespace tessa::geometry

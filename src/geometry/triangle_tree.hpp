@@ -141,6 +141,28 @@ class TriangleTree {
 
   static constexpr uint32_t kLeafSize = 4;
 
+  // The generalized winding number at p (Jacobson, Kavan & Sorkine-Hornung
+  // 2013): the sum of the triangles' signed solid angles at p over 4 pi, each
+  // by Van Oosterom & Strackee's formula ("The solid angle of a plane
+  // triangle", 1983) with atan2; positive for a triangle whose normal
+  // (t1-t0)x(t2-t0) points away from p. A closed surface oriented outwards
+  // gives 1 inside, 0 outside; an open one, non-integers in between; a soup
+  // counts overlaps (two copies: 2 inside). Unlike side() it is computed in
+  // double and unreliable within rounding distance of the surface (a point on
+  // a triangle gets that triangle's 0, not its +-1/2).
+  //
+  // Fast by the hierarchical approximation of Barill, Dickson, Schmidt, Levin
+  // & Jacobson, "Fast winding numbers for soups and clouds" (2018): a node
+  // whose expansion centre is farther from p than `accuracy` times its radius
+  // (every corner below lies within the radius) is taken as its dipole
+  // expansion to second order (the area-vector sum and its first and second
+  // moments, built with the tree), other nodes are descended, leaves summed exactly. Larger
+  // `accuracy` is slower and closer to the exact sum; infinity gives the
+  // exact sum; values below 1 (where the expansion diverges) are taken as 1.
+  // Thread-safe for concurrent calls; 0 for an empty soup. Measured accuracy
+  // and speed: tests/geometry/winding_number_test.cpp and docs/surfaces.md.
+  double generalized_winding_number(const Vec3& p, double accuracy = 2.0) const;
+
  private:
   struct Box {
     Vec3 lo, hi;
@@ -172,6 +194,22 @@ class TriangleTree {
   std::vector<std::array<Vec3, 3>> corners_;  // slot -> vertex coordinates
   std::vector<uint8_t> degenerate_;           // slot -> collinear vertices
   int depth_ = 0;
+
+  // The far field of a node for generalized_winding_number, about the
+  // area-weighted centroid `centre` of its triangles: with a_t the area
+  // vector (t1-t0)x(t2-t0)/2 and d = x - centre over triangle t, the zeroth,
+  // first and second moments sum_t a_t (`dipole`), sum_t a_t mean_t(d)^T
+  // (`moment`, row-major [3i+j]) and sum_t a_t mean_t(d_j d_k) (`second`,
+  // [6i + jk], jk the symmetric pair 00 01 02 11 12 22); `radius` bounds the
+  // distance from centre to every corner below. Per node, built with it.
+  struct Expansion {
+    Vec3 centre, dipole;
+    std::array<double, 9> moment{};
+    std::array<double, 18> second{};
+    double radius = 0.0;
+  };
+  void build_expansions();
+  std::vector<Expansion> expansion_;
 };
 
 }  // namespace tessa::geometry

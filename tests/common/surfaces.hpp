@@ -1,0 +1,92 @@
+// Triangle surfaces the tests build (test helper): an icosphere and a torus
+// as TriangleSurface, oriented outwards, and the volume a closed one encloses.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "tessa/surface.hpp"
+
+namespace tessa::test {
+
+// Icosahedron subdivided `levels` times (20 * 4^levels triangles), vertices
+// pushed to the sphere of `radius` around `centre`, normals outwards.
+inline TriangleSurface icosphere(int levels, double radius = 1.0, Vec3 centre = {0, 0, 0}) {
+  const double f = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriangleSurface s;
+  s.points = {{-1, f, 0},  {1, f, 0},  {-1, -f, 0}, {1, -f, 0}, {0, -1, f},  {0, 1, f},
+              {0, -1, -f}, {0, 1, -f}, {f, 0, -1},  {f, 0, 1},  {-f, 0, -1}, {-f, 0, 1}};
+  s.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (Vec3& p : s.points) p = p / norm(p);
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+    auto midpoint = [&](uint32_t a, uint32_t b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      const Vec3 m = s.points[a] + s.points[b];
+      s.points.push_back(m / norm(m));
+      return mid[key] = static_cast<uint32_t>(s.points.size() - 1);
+    };
+    std::vector<std::array<uint32_t, 3>> next;
+    for (const auto& t : s.triangles) {
+      const uint32_t a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), c = midpoint(t[2], t[0]);
+      next.push_back({t[0], a, c});
+      next.push_back({t[1], b, a});
+      next.push_back({t[2], c, b});
+      next.push_back({a, b, c});
+    }
+    s.triangles = std::move(next);
+  }
+  // Outwards: the centre (the origin here) behind every triangle.
+  for (auto& t : s.triangles) {
+    const Vec3 a = s.points[t[0]], b = s.points[t[1]], c = s.points[t[2]];
+    if (dot(cross(b - a, c - a), a + b + c) < 0) std::swap(t[1], t[2]);
+  }
+  for (Vec3& p : s.points) p = centre + radius * p;
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+// The torus of radii R (centre circle, in the xy plane) and r (tube), as an
+// nu x nv grid of quads cut in two (2 nu nv triangles), normals outwards.
+inline TriangleSurface torus(int nu, int nv, double R = 1.0, double r = 0.4) {
+  const double pi = 3.14159265358979323846;
+  TriangleSurface s;
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
+      s.points.push_back({(R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                          r * std::sin(v)});
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<uint32_t>((i % nu) * nv + (j % nv)); };
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      // u then v: (cos v, sin v) turns the tube's outward normal ahead.
+      s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+// Volume enclosed by a closed, outward surface (divergence theorem).
+inline double enclosed_volume(const TriangleSurface& s) {
+  double v = 0;
+  for (const auto& t : s.triangles) {
+    v += dot(s.points[t[0]], cross(s.points[t[1]], s.points[t[2]])) / 6.0;
+  }
+  return v;
+}
+
+}  // namespace tessa::test
