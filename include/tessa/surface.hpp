@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,5 +86,47 @@ TriangleSurface read_obj(const std::string& path);
 // read, errors in the data name the element ("face 3 of 12: ...") and, for
 // ASCII, the line.
 TriangleSurface read_ply(const std::string& path);
+
+// ---- Robust mode and distance to the input (src/domain/robust_surface.cpp,
+// src/domain/surface_distance.cpp; docs/surfaces.md) ----
+
+class Domain;  // tessa/domain.hpp
+struct Mesh;   // tessa/mesh.hpp
+
+// The solid of a bad surface (open, self-intersecting, non-manifold, a soup
+// of overlapping pieces): the points where the generalized winding number
+// w(p), the sum of the triangles' signed solid angles over 4 pi (Jacobson,
+// Kavan & Sorkine-Hornung 2013), exceeds 1/2; evaluated with the
+// hierarchical approximation of Barill et al. 2018 (error a few 1e-3 in w
+// near the surface, far less away from it). Triangles should be oriented
+// consistently outwards (right-hand normals out of the solid); a surface
+// oriented inwards gives w = -1 inside and an empty domain. The implicit
+// domain f(p) = 1/2 - w(p) of make_implicit_domain (subdomain 1, patch 1)
+// over the sphere around the box of the triangles' corners, its radius the
+// box's half diagonal enlarged by 10%; relative_error as there. Points no
+// triangle uses are ignored; patches are not kept (one patch). Throws
+// InputError for a surface without triangles, or whose triangles all have
+// collinear corners, or with a bad index or coordinate (naming it).
+std::unique_ptr<Domain> make_robust_surface_domain(const TriangleSurface& surface,
+                                                   double relative_error = 1e-3);
+
+// Two-sided distance between a mesh's surface triangles (Mesh::triangles,
+// boundary and interface ones) and a triangle surface: each side's sample
+// points (every corner, and `samples_per_triangle` fixed points inside each
+// triangle, the first one its centroid) against the nearest point of the
+// other side's triangles. The maxima are the one-sided Hausdorff distances as
+// the samples see them (lower bounds that tighten with more samples); the
+// mean is over the mesh's inner samples, each triangle weighted by its area.
+struct SurfaceDistance {
+  double mesh_to_surface = 0, surface_to_mesh = 0;  // max over the samples
+  double mean_mesh_to_surface = 0;
+  double hausdorff() const {
+    return mesh_to_surface > surface_to_mesh ? mesh_to_surface : surface_to_mesh;
+  }
+};
+// Throws InputError for a mesh or a surface without triangles, an index out
+// of range, or samples_per_triangle below 1.
+SurfaceDistance surface_distance(const Mesh& mesh, const TriangleSurface& surface,
+                                 int samples_per_triangle = 6);
 
 }  // namespace tessa
