@@ -7,8 +7,9 @@
 // expansion): max |approx - exact| over random points in the box and within
 // 0.05 of the surface is 3.6e-3 at accuracy 2 (mean about 1e-3 near the
 // surface, 5e-4 in the box) and 2e-4 at accuracy 4; the sphere is a bad case,
-// every node's error has one sign. On the 81920-triangle sphere: 1.7e5-2e5
-// queries/s at accuracy 2, 4.5e4 at accuracy 4, about 300 for the exact sum.
+// every node's error has one sign. On the 81920-triangle sphere: about 2.3e5
+// queries/s at accuracy 2, 6e4 at accuracy 4, 300-470 for the exact sum
+// (docs/surfaces.md has the table).
 #include <gtest/gtest.h>
 
 #include <chrono>
