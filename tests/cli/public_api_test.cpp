@@ -1,16 +1,20 @@
 // The public API the `tessa` command (and the Python module) builds on, seen
 // as they see it: this test links the `tessa` target only, so that nothing
 // but include/tessa/ is reachable. Built-in shapes, expressions, and a small
-// mesh of each.
+// mesh of each; the robust mode for a triangle soup and the distance to it.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "tessa/shapes.hpp"
+#include "tessa/surface.hpp"
 #include "tessa/tessa.hpp"
 
 namespace {
@@ -109,6 +113,40 @@ TEST(PublicShapes, MeshesAShapeAndAnExpression) {
   const tessa::Mesh from_text = tessa::make_mesh(*ball, c, o);
   EXPECT_EQ(from_text.vertices, from_shape.vertices);
   EXPECT_EQ(from_text.tetrahedra, from_shape.tetrahedra);
+}
+
+TEST(PublicSurfaces, RobustDomainAndDistance) {
+  // The octahedron |x| + |y| + |z| <= 1 with one face missing: still a solid.
+  tessa::TriangleSurface s;
+  s.points = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (uint32_t x : {0u, 1u}) {
+    for (uint32_t y : {2u, 3u}) {
+      for (uint32_t z : {4u, 5u}) {
+        std::array<uint32_t, 3> t = {x, y, z};
+        const tessa::Vec3 a = s.points[x], b = s.points[y], c = s.points[z];
+        if (dot(cross(b - a, c - a), a + b + c) < 0) std::swap(t[1], t[2]);
+        if (!(x == 0 && y == 2 && z == 4)) s.triangles.push_back(t);
+      }
+    }
+  }
+  s.patch.assign(s.triangles.size(), 1);
+  tessa::MeshCriteria c;
+  c.facet.angle = 25;
+  c.facet.size = 0.3;
+  c.facet.distance = 0.03;
+  c.cell.radius_edge_ratio = 2;
+  c.cell.size = 0.3;
+  tessa::MeshOptions o;
+  o.optimize = tessa::OptimizeOptions::none();
+  const tessa::Mesh mesh = tessa::make_mesh(*tessa::make_robust_surface_domain(s), c, o);
+  EXPECT_GT(mesh.tetrahedra.size(), 0u);
+  const tessa::SurfaceDistance d = tessa::surface_distance(mesh, s);
+  // w is 1/2 on the missing face (it covers half the view from there), so
+  // the mesh closes the hole in its plane: the face's centre is its inradius,
+  // sqrt(2) / (2 sqrt(3)) = 0.408, from the rest. The other way, the input's
+  // corners (no features are protected) are cut by about 0.1.
+  EXPECT_NEAR(d.mesh_to_surface, 0.408, 0.06);
+  EXPECT_LT(d.surface_to_mesh, 0.15);
 }
 
 }  // namespace
