@@ -1,7 +1,8 @@
 // An axis-aligned bounding box tree over a triangle soup, with the queries the
 // polyhedral domain oracle needs: first hit of a segment or ray, crossing
 // counts, closest point and an exact inside test (geometry layer; the coming
-// PolyhedralDomain in src/domain/ builds on it).
+// PolyhedralDomain in src/domain/ builds on it), and the generalized winding
+// number of the robust mode (src/domain/robust_surface.cpp).
 //
 // Which triangles a segment, a ray or a point meets is decided with the exact
 // predicates of predicates.hpp; only the returned intersection points,
