@@ -1,5 +1,6 @@
-// Triangle surfaces the tests share (test helper): an icosphere and a cube of
-// triangles, oriented outwards, as TriangleSurface (patch 1 everywhere).
+// Triangle surfaces the tests build (test helper): an icosphere, a torus and a
+// box as TriangleSurface, oriented outwards, and the volume a closed one
+// encloses.
 #pragma once
 
 #include <algorithm>
@@ -11,22 +12,12 @@
 #include <vector>
 
 #include "tessa/surface.hpp"
-#include "tessa/vec3.hpp"
 
 namespace tessa::test {
 
-// Flips the triangles whose normal ((b - a) x (c - a)) points towards centre
-// (outward normals for a surface star-shaped around centre).
-inline void orient_outward(TriangleSurface& s, const Vec3& centre) {
-  for (auto& t : s.triangles) {
-    const Vec3 n = cross(s.points[t[1]] - s.points[t[0]], s.points[t[2]] - s.points[t[0]]);
-    if (dot(n, s.points[t[0]] - centre) < 0) std::swap(t[1], t[2]);
-  }
-}
-
 // Icosahedron subdivided `levels` times (20 * 4^levels triangles), vertices
-// pushed to the sphere of that centre and radius.
-inline TriangleSurface icosphere(int levels, double radius = 1.0, Vec3 centre = {}) {
+// pushed to the sphere of `radius` around `centre`, normals outwards.
+inline TriangleSurface icosphere(int levels, double radius = 1.0, Vec3 centre = {0, 0, 0}) {
   const double f = (1.0 + std::sqrt(5.0)) / 2.0;
   TriangleSurface s;
   s.points = {{-1, f, 0},  {1, f, 0},  {-1, -f, 0}, {1, -f, 0}, {0, -1, f},  {0, 1, f},
@@ -56,13 +47,41 @@ inline TriangleSurface icosphere(int levels, double radius = 1.0, Vec3 centre = 
     }
     s.triangles = std::move(next);
   }
+  // Outwards: the centre (the origin here) behind every triangle.
+  for (auto& t : s.triangles) {
+    const Vec3 a = s.points[t[0]], b = s.points[t[1]], c = s.points[t[2]];
+    if (dot(cross(b - a, c - a), a + b + c) < 0) std::swap(t[1], t[2]);
+  }
   for (Vec3& p : s.points) p = centre + radius * p;
-  orient_outward(s, centre);
   s.patch.assign(s.triangles.size(), 1);
   return s;
 }
 
-// The box [lo, hi], each face two triangles, oriented outwards.
+// The torus of radii R (centre circle, in the xy plane) and r (tube), as an
+// nu x nv grid of quads cut in two (2 nu nv triangles), normals outwards.
+inline TriangleSurface torus(int nu, int nv, double R = 1.0, double r = 0.4) {
+  const double pi = 3.14159265358979323846;
+  TriangleSurface s;
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
+      s.points.push_back({(R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                          r * std::sin(v)});
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<uint32_t>((i % nu) * nv + (j % nv)); };
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      // u then v: (cos v, sin v) turns the tube's outward normal ahead.
+      s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+// The box [lo, hi], each face two triangles, normals outwards.
 inline TriangleSurface box_surface(Vec3 lo, Vec3 hi) {
   TriangleSurface s;
   for (int i = 0; i < 8; ++i)
@@ -70,13 +89,26 @@ inline TriangleSurface box_surface(Vec3 lo, Vec3 hi) {
   // Each face as four corners in cyclic order.
   const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const Vec3 centre = 0.5 * (lo + hi);
   for (const auto& q : faces) {
-    s.triangles.push_back({uint32_t(q[0]), uint32_t(q[1]), uint32_t(q[2])});
-    s.triangles.push_back({uint32_t(q[0]), uint32_t(q[2]), uint32_t(q[3])});
+    for (int k : {1, 2}) {
+      std::array<uint32_t, 3> t{uint32_t(q[0]), uint32_t(q[k]), uint32_t(q[k + 1])};
+      const Vec3 a = s.points[t[0]], b = s.points[t[1]], c = s.points[t[2]];
+      if (dot(cross(b - a, c - a), a - centre) < 0) std::swap(t[1], t[2]);
+      s.triangles.push_back(t);
+    }
   }
-  orient_outward(s, 0.5 * (lo + hi));
   s.patch.assign(s.triangles.size(), 1);
   return s;
+}
+
+// Volume enclosed by a closed, outward surface (divergence theorem).
+inline double enclosed_volume(const TriangleSurface& s) {
+  double v = 0;
+  for (const auto& t : s.triangles) {
+    v += dot(s.points[t[0]], cross(s.points[t[1]], s.points[t[2]])) / 6.0;
+  }
+  return v;
 }
 
 }  // namespace tessa::test
