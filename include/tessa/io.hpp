@@ -6,6 +6,7 @@
 #include <string>
 
 #include "tessa/mesh.hpp"
+#include "tessa/surface.hpp"
 
 namespace tessa {
 
@@ -71,7 +72,11 @@ QualityReport quality(const Mesh& mesh);
 // name), optimizers (one object per entry of mesh.optimization, in order:
 // name, stop, seconds, iterations, moves, min_dihedral_before,
 // min_dihedral_after), subdomains {"label": tetrahedra}, patches {"label":
-// triangles}. Non-finite numbers are written as null. No trailing newline.
-std::string stats_json(const Mesh& mesh);
+// triangles}; with a distance, surface_distance {hausdorff, mesh_to_surface,
+// surface_to_mesh, mean_mesh_to_surface, hausdorff_relative (to `diagonal`,
+// the input's box diagonal)}. Non-finite numbers are written as null. No
+// trailing newline.
+std::string stats_json(const Mesh& mesh, const SurfaceDistance* distance = nullptr,
+                       double diagonal = 1.0);
 
 }  // namespace tessa

@@ -10,6 +10,7 @@
 #include "tessa/error.hpp"
 #include "tessa/polyhedral.hpp"
 #include "tessa/shapes.hpp"
+#include "tessa/surface.hpp"
 
 namespace tessa::cli {
 
@@ -50,6 +51,10 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a) {
                "mesh the surfaces only (no volume, no optimizer): the output holds triangles; "
                "open --input surfaces need it unless they lie inside a --bounding surface")
       ->group(group);
+  cmd.add_flag("--robust", a.robust,
+               "for open, self-intersecting or non-manifold --input surfaces: the solid is where "
+               "their generalized winding number exceeds 1/2, meshed as an implicit surface")
+      ->group(group);
 }
 
 namespace {
@@ -71,8 +76,7 @@ std::pair<int, int> parse_sides(const std::string& text) {
     return v;
   };
   if (comma == std::string::npos)
-    throw InputError("--sides takes two subdomain numbers >= 0 as FRONT,BACK, not '" + text +
-                     "'");
+    throw InputError("--sides takes two subdomain numbers >= 0 as FRONT,BACK, not '" + text + "'");
   return {number(text.substr(0, comma)), number(text.substr(comma + 1))};
 }
 
@@ -83,9 +87,9 @@ BuiltDomain build_implicit(const DomainArgs& a);
 // the surfaces'.
 BuiltDomain build_polyhedral(const DomainArgs& a) {
   if (!a.sides.empty() && a.sides.size() != a.inputs.size())
-    throw InputError("--sides gives the subdomain pair of each --input: " +
-                     std::to_string(a.sides.size()) + " pairs for " +
-                     std::to_string(a.inputs.size()) + " inputs");
+    throw InputError(
+        "--sides gives the subdomain pair of each --input: " + std::to_string(a.sides.size()) +
+        " pairs for " + std::to_string(a.inputs.size()) + " inputs");
   if (!a.sides.empty() && !a.bounding.empty())
     throw InputError("--sides makes the inputs a complex, which takes no --bounding surface");
   const bool hybrid = !a.shape.empty() || !a.functions.empty();
@@ -102,6 +106,29 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
     d.surfaces.push_back(s.surface);
     return s;
   };
+  if (a.robust) {
+    if (!a.bounding.empty() || !a.sides.empty())
+      throw InputError("--robust takes the inside of the --input surfaces together: no " +
+                       std::string(a.bounding.empty() ? "--sides" : "--bounding"));
+    // One soup: the winding number of every input's triangles together.
+    TriangleSurface soup;
+    for (const auto& path : a.inputs) {
+      const TriangleSurface s = load(path).surface;
+      const uint32_t base = uint32_t(soup.points.size());
+      soup.points.insert(soup.points.end(), s.points.begin(), s.points.end());
+      for (const auto& t : s.triangles)
+        soup.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+      soup.patch.insert(soup.patch.end(), s.patch.begin(), s.patch.end());
+    }
+    d.domain = make_robust_surface_domain(soup, a.relative_error);
+    if (!hybrid) return d;
+    std::vector<DomainPart> parts;
+    parts.push_back({std::shared_ptr<const Domain>(std::move(d.domain)), 0});
+    parts.push_back({std::shared_ptr<const Domain>(build_implicit(a).domain), 1});
+    d.domain = make_hybrid_domain(std::move(parts), a.relative_error);
+    d.surfaces.clear();
+    return d;
+  }
   if (!a.bounding.empty()) in.bounding.push_back(load(a.bounding));
   for (size_t i = 0; i < a.inputs.size(); ++i) {
     in.surfaces.push_back(load(a.inputs[i]));
@@ -118,6 +145,7 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
   parts.push_back({std::shared_ptr<const Domain>(std::move(d.domain)), 0});
   parts.push_back({std::shared_ptr<const Domain>(build_implicit(a).domain), labels});
   d.domain = make_hybrid_domain(std::move(parts), a.relative_error);
+  d.surfaces.clear();
   return d;
 }
 
@@ -126,6 +154,7 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
 BuiltDomain build_domain(const DomainArgs& a) {
   if (!a.inputs.empty() || !a.bounding.empty()) return build_polyhedral(a);
   if (!a.sides.empty()) throw InputError("--sides needs --input surfaces");
+  if (a.robust) throw InputError("--robust needs --input surfaces");
   return build_implicit(a);
 }
 

@@ -28,7 +28,7 @@ struct DomainArgs {
   std::vector<std::string> inputs;           // triangle surfaces
   std::string bounding;                      // a bounding triangle surface
   std::vector<std::string> sides;            // "a,b" per input: a complex
-  bool surface_only = false;
+  bool surface_only = false, robust = false;
 };
 
 // Adds the domain flags, bound to `a`, to the command (group "Domain").
@@ -36,7 +36,8 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a);
 
 struct BuiltDomain {
   std::unique_ptr<Domain> domain;
-  // The surfaces read (bounding first), for the report's distance to them.
+  // The surfaces read (bounding first), for the report's distance to them
+  // (empty when functions take part too: the distance would not say much).
   std::vector<TriangleSurface> surfaces;
 };
 

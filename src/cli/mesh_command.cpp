@@ -81,7 +81,7 @@ int run_mesh(const MeshArgs& a) {
   print_refinement_losses(mesh);
   print_unseen_parts(mesh);
   print_optimizer_reports(mesh);
-  print_summary(mesh, a.output, a.stats, /*refined=*/true);
+  print_summary(mesh, a.output, a.stats, /*refined=*/true, dom.surfaces);
   return 0;
 }
 

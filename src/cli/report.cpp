@@ -5,7 +5,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "tessa/io.hpp"
 #include "tessa/shapes.hpp"
@@ -81,9 +83,29 @@ void print_optimizer_reports(const Mesh& mesh) {
   }
 }
 
-void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool refined) {
+void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool refined,
+                   const std::vector<TriangleSurface>& surfaces) {
+  std::optional<SurfaceDistance> distance;
+  double diagonal = 1;
+  if (!surfaces.empty() && !mesh.triangles.empty()) {
+    TriangleSurface all;
+    Vec3 lo = surfaces[0].points.empty() ? Vec3{} : surfaces[0].points[0], hi = lo;
+    for (const auto& s : surfaces) {
+      const uint32_t base = uint32_t(all.points.size());
+      for (const Vec3& p : s.points) {
+        all.points.push_back(p);
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      }
+      for (const auto& t : s.triangles)
+        all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+      all.patch.insert(all.patch.end(), s.patch.begin(), s.patch.end());
+    }
+    distance = surface_distance(mesh, all);
+    diagonal = norm(hi - lo);
+  }
   if (stats) {
-    std::printf("%s\n", stats_json(mesh).c_str());
+    std::printf("%s\n", stats_json(mesh, distance ? &*distance : nullptr, diagonal).c_str());
     return;
   }
   const QualityReport q = quality(mesh);
@@ -96,6 +118,13 @@ void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool
                 mesh.times.optimize, mesh.times.total, to_string(mesh.stop_reason));
   } else {
     std::printf("optimization %.3f s, total %.3f s\n", mesh.times.optimize, mesh.times.total);
+  }
+  if (distance) {
+    std::printf(
+        "distance to the input: Hausdorff %.4g (%.3g of its box diagonal; mesh to input %.4g, "
+        "input to mesh %.4g)\n",
+        distance->hausdorff(), distance->hausdorff() / diagonal, distance->mesh_to_surface,
+        distance->surface_to_mesh);
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "tessa/mesh.hpp"
 #include "tessa/options.hpp"
+#include "tessa/surface.hpp"
 
 namespace tessa::cli {
 
@@ -37,6 +38,9 @@ void print_optimizer_reports(const Mesh& mesh);
 
 // The report on stdout: the JSON object (`stats`), or a few lines on the mesh
 // written to `output` (with the refinement time when the command refined).
-void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool refined);
+// With surfaces, the two-sided distance between the mesh's triangles and them
+// too (a line, or the JSON's surface_distance).
+void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool refined,
+                   const std::vector<TriangleSurface>& surfaces = {});
 
 }  // namespace tessa::cli

@@ -51,9 +51,9 @@ class HybridDomain final : public Domain {
       const long label = long(s) + parts_[k].label_offset;
       if (label > domain::kMaxLabel)
         throw DomainError("the hybrid domain's label " + std::to_string(label) + " at " +
-                          util::format_point(p) + " is above " +
-                          std::to_string(domain::kMaxLabel) + " (part " + std::to_string(k + 1) +
-                          "'s subdomain " + std::to_string(s) + " plus its offset)");
+                          util::format_point(p) + " is above " + std::to_string(domain::kMaxLabel) +
+                          " (part " + std::to_string(k + 1) + "'s subdomain " + std::to_string(s) +
+                          " plus its offset)");
       return int(label);
     }
     return 0;
@@ -112,9 +112,7 @@ class HybridDomain final : public Domain {
   }
 
   double sampling_resolution() const override { return resolution_; }
-  std::pair<int, int> patch_sides(int patch) const override {
-    return domain::patch_labels(patch);
-  }
+  std::pair<int, int> patch_sides(int patch) const override { return domain::patch_labels(patch); }
   double error_bound() const override { return error_bound_; }
 
  private:

@@ -159,6 +159,21 @@ class JsonWriter {
     text_ += '}';
     return *this;
   }
+  // An object of named numbers, on one line.
+  JsonWriter& number_object(const char* key,
+                            std::initializer_list<std::pair<const char*, double>> values) {
+    open(key);
+    text_ += '{';
+    bool first = true;
+    for (const auto& [name, v] : values) {
+      if (!first) text_ += ", ";
+      first = false;
+      ((text_ += '"') += name) += "\": ";
+      append(v);
+    }
+    text_ += '}';
+    return *this;
+  }
   // An array of one object per optimizer report, each on one line.
   JsonWriter& reports(const char* key, const std::vector<OptimizerReport>& values) {
     open(key);
@@ -226,7 +241,7 @@ class JsonWriter {
 
 }  // namespace
 
-std::string stats_json(const Mesh& mesh) {
+std::string stats_json(const Mesh& mesh, const SurfaceDistance* distance, double diagonal) {
   const QualityReport q = quality(mesh);
   const RefinementStats& r = mesh.refinement;
   size_t boundary = 0;
@@ -240,8 +255,8 @@ std::string stats_json(const Mesh& mesh) {
   for (int32_t s : mesh.tetrahedron_subdomain) ++subdomains[s];
   for (int32_t p : mesh.triangle_patch) ++patches[p];
 
-  return JsonWriter()
-      .count("vertices", q.vertices)
+  JsonWriter json;
+  json.count("vertices", q.vertices)
       .count("tetrahedra", q.tetrahedra)
       .count("surface_triangles", q.surface_triangles)
       .count("boundary_triangles", boundary)
@@ -282,8 +297,16 @@ std::string stats_json(const Mesh& mesh) {
                                    {"intersect_queries", r.intersect_queries}})
       .reports("optimizers", mesh.optimization)
       .label_counts("subdomains", subdomains)
-      .label_counts("patches", patches)
-      .finish();
+      .label_counts("patches", patches);
+  if (distance) {
+    json.number_object("surface_distance",
+                       {{"hausdorff", distance->hausdorff()},
+                        {"mesh_to_surface", distance->mesh_to_surface},
+                        {"surface_to_mesh", distance->surface_to_mesh},
+                        {"mean_mesh_to_surface", distance->mean_mesh_to_surface},
+                        {"hausdorff_relative", distance->hausdorff() / diagonal}});
+  }
+  return json.finish();
 }
 
 }  // namespace tessa
