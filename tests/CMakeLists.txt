@@ -25,4 +25,5 @@ target_link_libraries(test_cli PRIVATE tessa GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_cli TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 
 # The tessa command end to end (Debian's python3: the one with the packages).
-add_test(NAME cli_end_to_end COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:tessa_cli>)
+add_test(NAME cli_end_to_end COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:tessa_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
