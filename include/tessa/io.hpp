@@ -12,7 +12,9 @@ namespace tessa {
 
 // Writes the mesh in the format its extension names (case-insensitive):
 // .mesh (medit ASCII, version 2), .vtu (VTK XML, inline base64 binary), .msh
-// (Gmsh 4.1 ASCII), .off (the boundary surface only, oriented outward).
+// (Gmsh 4.1 ASCII), .off (the boundary surface only, oriented outward; for
+// a mesh without tetrahedra, a surface-only run's, every triangle, open
+// surfaces' ones as the complex turned them, not oriented consistently).
 // Labels travel with the elements: medit references (curve edges in Edges,
 // the vertices of dimension 0 listed in Corners), VTU cell data "subdomain",
 // "patch" and, with curve edges (line cells), "curve" (point data

@@ -97,8 +97,10 @@ void write_off(const std::string& path, const Mesh& mesh) {
   std::vector<uint32_t> new_id(mesh.vertices.size(), kUnused);
   std::vector<uint32_t> used;  // old ids in new order
   std::vector<std::array<uint32_t, 3>> faces;
+  // A surface mesh (no tetrahedra) is all surface: internal patches too.
+  const bool surface_mesh = mesh.tetrahedra.empty();
   for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    if (!io::is_boundary_triangle(mesh, i)) continue;
+    if (!surface_mesh && !io::is_boundary_triangle(mesh, i)) continue;
     std::array<uint32_t, 3> f = mesh.triangles[i];
     // The normal points from sides[0] to sides[1]: outward unless the meshed
     // side is sides[1].

@@ -677,5 +677,21 @@ TEST(WriteMesh, OptionalVertexArraysAndEmptyMeshes) {
   EXPECT_EQ(read_text(dir.file("empty.off")), "OFF\n0 0 0\n");
 }
 
+// A surface-only run's mesh has no tetrahedra: its OFF file holds every
+// triangle, the internal patches' ones too (which a volume's OFF leaves out).
+TEST(WriteMesh, OffOfASurfaceMeshHasEveryTriangle) {
+  ScratchDir dir("io_surface_off");
+  Mesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  m.vertex_weight.assign(4, 0);
+  m.vertex_dimension.assign(4, 2);
+  m.vertex_index.assign(4, 1);
+  m.triangles = {{0, 1, 2}, {1, 3, 2}};
+  m.triangle_patch = {1, 2};
+  m.triangle_sides = {{{0, 0}}, {{1, 1}}};
+  write_mesh(dir.file("s.off"), m);
+  EXPECT_EQ(read_text(dir.file("s.off")).substr(0, 10), "OFF\n4 2 0\n");
+}
+
 }  // namespace
 }  // namespace tessa::test
