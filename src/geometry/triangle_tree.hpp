@@ -37,6 +37,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "geometry/vec3.hpp"
@@ -141,6 +142,16 @@ class TriangleTree {
 
   static constexpr uint32_t kLeafSize = 4;
 
+  // Calls visit(i, j) once for every pair of distinct triangle ids whose
+  // bounding boxes meet (closed boxes: touching counts), i and j in no
+  // particular order, pairs in no particular order (deterministic for a given
+  // tree). Exact: the boxes are those of the corners' coordinates, compared
+  // without rounding, so every pair of triangles that meet is visited. A
+  // simultaneous descent of the tree against itself with an explicit stack;
+  // the surface checks find self-intersection candidates with it.
+  template <typename Visit>
+  void for_each_overlapping_pair(Visit&& visit) const;
+
  private:
   struct Box {
     Vec3 lo, hi;
@@ -158,6 +169,10 @@ class TriangleTree {
   static Box box_of(const std::array<Vec3, 3>& c);
   // into becomes the box of into and b (exact: min/max round nothing).
   static void extend(Box& into, const Box& b);
+  // Sum of the box's side lengths (which of two boxes is larger, roughly).
+  static double half_extent_sum(const Box& b) {
+    return (b.hi.x - b.lo.x) + (b.hi.y - b.lo.y) + (b.hi.z - b.lo.z);
+  }
   template <typename Visit>
   void for_each_candidate_on_line(const Vec3& a, const Vec3& w, double t_max, const double* t_best,
                                   Visit&& visit) const;
@@ -173,5 +188,59 @@ class TriangleTree {
   std::vector<uint8_t> degenerate_;           // slot -> collinear vertices
   int depth_ = 0;
 };
+
+template <typename Visit>
+void TriangleTree::for_each_overlapping_pair(Visit&& visit) const {
+  if (nodes_.empty()) return;
+  auto meet = [](const Box& a, const Box& b) {
+    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+           a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+  };
+  // Pairs of nodes whose triangles may overlap; (n, n) stands for the pairs
+  // inside node n.
+  std::vector<std::pair<uint32_t, uint32_t>> stack;
+  stack.reserve(4 * static_cast<size_t>(depth_) + 4);
+  stack.emplace_back(0, 0);
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    const Node& na = nodes_[a];
+    const Node& nb = nodes_[b];
+    if (a == b) {
+      if (na.count > 0) {
+        for (uint32_t s = na.first; s < na.first + na.count; ++s) {
+          const Box bs = box_of(corners_[s]);
+          for (uint32_t r = s + 1; r < na.first + na.count; ++r) {
+            if (meet(bs, box_of(corners_[r]))) visit(order_[s], order_[r]);
+          }
+        }
+        continue;
+      }
+      const uint32_t l = na.first, r = na.first + 1;
+      stack.emplace_back(l, l);
+      stack.emplace_back(r, r);
+      if (meet(nodes_[l].box, nodes_[r].box)) stack.emplace_back(l, r);
+      continue;
+    }
+    if (na.count > 0 && nb.count > 0) {
+      for (uint32_t s = na.first; s < na.first + na.count; ++s) {
+        const Box bs = box_of(corners_[s]);
+        if (!meet(bs, nb.box)) continue;
+        for (uint32_t r = nb.first; r < nb.first + nb.count; ++r) {
+          if (meet(bs, box_of(corners_[r]))) visit(order_[s], order_[r]);
+        }
+      }
+      continue;
+    }
+    // Descend the inner node (the larger box when both are inner nodes).
+    const bool split_a =
+        nb.count > 0 || (na.count == 0 && half_extent_sum(na.box) >= half_extent_sum(nb.box));
+    const uint32_t split = split_a ? a : b, other = split_a ? b : a;
+    const Node& ns = nodes_[split];
+    for (uint32_t c = ns.first; c < ns.first + 2; ++c) {
+      if (meet(nodes_[c].box, nodes_[other].box)) stack.emplace_back(c, other);
+    }
+  }
+}
 
 }  // namespace tessa::geometry
