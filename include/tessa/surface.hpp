@@ -86,4 +86,142 @@ TriangleSurface read_obj(const std::string& path);
 // ASCII, the line.
 TriangleSurface read_ply(const std::string& path);
 
+// ---------------------------------------------------------------------------
+// Checks and repair before meshing (implemented in src/domain/surface_check.cpp
+// and surface_repair.cpp; docs/surfaces.md, "Checks and repair").
+
+// How many faults of one kind a diagnosis found, and the first few of them
+// (the smallest, in the order of the ids that name them).
+template <typename T>
+struct SurfaceFaults {
+  static constexpr size_t kExamples = 5;
+  size_t count = 0;
+  std::vector<T> first;  // at most kExamples
+};
+
+// An edge by its vertices (v0 < v1) and the triangles using it, ascending.
+struct SurfaceEdge {
+  uint32_t v0 = 0, v1 = 0;
+  std::vector<uint32_t> triangles;
+};
+
+// Two ids of one kind (triangles or vertices), first < second.
+struct SurfaceIdPair {
+  uint32_t first = 0, second = 0;
+  friend bool operator==(const SurfaceIdPair&, const SurfaceIdPair&) = default;
+};
+
+// A set of triangles connected through shared vertices: its smallest triangle
+// id, its number of triangles, whether it is closed (no boundary edge), and
+// its signed volume (sum over its triangles of det[a, b, c] / 6 relative to
+// its first vertex, in double: positive when a closed, consistently oriented
+// component faces outward; meaningless for an open one).
+struct SurfaceComponent {
+  uint32_t first_triangle = 0;
+  uint32_t triangle_count = 0;
+  bool closed = false;
+  double signed_volume = 0.0;
+};
+
+// Everything diagnose_surface found. Vertex and triangle ids are 0-based
+// indices into the surface's points and triangles.
+struct SurfaceDiagnosis {
+  size_t point_count = 0, triangle_count = 0;
+  // Points used by a triangle that are not finite or outside the exact
+  // predicates' range (|x| <= 2^120 and, when x != 0, |x| >= 2^-120).
+  SurfaceFaults<uint32_t> bad_points;
+  // Triangles with a vertex index >= point_count.
+  SurfaceFaults<uint32_t> bad_index_triangles;
+  // Triangles repeating a vertex index (the readers never return one).
+  SurfaceFaults<uint32_t> repeated_index_triangles;
+  // The edges of the other triangles: used by exactly one triangle, by more
+  // than two, and by two that traverse it in the same direction.
+  SurfaceFaults<SurfaceEdge> boundary_edges;
+  SurfaceFaults<SurfaceEdge> non_manifold_edges;
+  SurfaceFaults<SurfaceEdge> inconsistent_edges;
+  // Vertices on no non-manifold edge whose triangles form more than one fan
+  // through edges used by two triangles (a bow-tie).
+  SurfaceFaults<uint32_t> non_manifold_vertices;
+  // Triangles with three exactly collinear corners (distinct indices).
+  SurfaceFaults<uint32_t> degenerate_triangles;
+  // A triangle with the vertex set of an earlier one: (earlier, later).
+  SurfaceFaults<SurfaceIdPair> duplicate_triangles;
+  // A vertex used by a triangle with exactly the coordinates of a smaller
+  // one (-0.0 == 0.0): (smaller, larger). Unused points are not compared.
+  SurfaceFaults<SurfaceIdPair> coincident_vertices;
+  // Pairs of triangles that meet other than in their shared vertices or
+  // edge, vertices being shared when they are the same or coincident.
+  // Degenerate, repeated-index and duplicate pairs are not tested here (they
+  // are faults of their own), nor triangles on a bad point or index.
+  bool self_intersections_checked = false;
+  SurfaceFaults<SurfaceIdPair> self_intersections;
+  // Ordered by their smallest triangle id.
+  std::vector<SurfaceComponent> components;
+
+  // No fault (boundary edges allowed unless need_closed).
+  bool clean(bool need_closed) const;
+  // True when a fault repair_surface fixes was found (coincident vertices,
+  // repeated indices, degenerate or duplicate triangles, inconsistent
+  // orientation).
+  bool repairable() const;
+};
+
+// Diagnoses the surface (any TriangleSurface: a hand-built one may break the
+// readers' promises). Exact: collinearity and intersections are decided with
+// the exact predicates. self_intersections = false skips that search (the
+// only part that is not linear in the size, O(n log n) in practice).
+SurfaceDiagnosis diagnose_surface(const TriangleSurface& surface, bool self_intersections = true);
+
+// The faults of a diagnosis as text: "; "-separated kinds, each with its count
+// and first few examples, e.g. "not closed: 2 boundary edges (edge 3-7 of
+// triangle 5, edge 7-9 of triangle 6); 1 self-intersection (triangles 4 and
+// 90)", then, when some are repairable, "; repair would merge coincident
+// vertices, drop degenerate triangles, drop duplicate triangles and orient
+// consistently" (the actions that apply). Boundary edges count only when
+// need_closed. Empty when clean.
+std::string describe_faults(const SurfaceDiagnosis& diagnosis, bool need_closed);
+
+// Throws InputError with one line, "'NAME': " and the faults of
+// diagnose_surface (describe_faults), when the surface has any; "'NAME': no
+// triangles" for an empty one. need_closed = false accepts boundary edges
+// (an open surface, meshed as an internal patch); everything else counts.
+void check_surface(const TriangleSurface& surface, const std::string& name, bool need_closed);
+
+// What repair_surface changed.
+struct SurfaceRepair {
+  size_t merged_vertices = 0;      // vertex ids replaced by a coincident one
+  size_t dropped_degenerate = 0;   // collinear or repeated corners after merging
+  size_t dropped_duplicates = 0;   // same vertex set as an earlier triangle
+  size_t flipped_triangles = 0;    // orientation reversed
+  size_t oriented_components = 0;  // pieces oriented (see repair_surface)
+  size_t unorientable_components = 0;
+  std::vector<uint32_t> unorientable_first;  // first few: a triangle of each (new ids)
+
+  bool changed() const {
+    return merged_vertices + dropped_degenerate + dropped_duplicates + flipped_triangles > 0;
+  }
+  // One line: "merged 2 vertices, dropped 1 degenerate triangle, flipped 4
+  // triangles", "nothing to repair", and "; 1 piece could not be oriented
+  // (triangle 7)" when one could not.
+  std::string summary() const;
+};
+
+// Repairs what can be repaired without moving a point, in this order:
+// 1. every triangle's vertex with exactly the coordinates of a smaller vertex
+//    id used by some triangle takes that id (-0.0 == 0.0); points are kept
+//    (merged and unused ones stay in `points`, so ids do not move);
+// 2. triangles with a repeated vertex or exactly collinear corners are dropped,
+//    then every triangle with the vertex set of an earlier one; the others
+//    keep their order and patch;
+// 3. each piece (triangles connected through edges used by exactly two
+//    triangles) is oriented consistently by a breadth-first walk from its
+//    smallest triangle: outward (positive signed volume) when the piece is
+//    closed (each of its edges used by two of its triangles), as its smallest
+//    triangle is when open. A piece that cannot be oriented (a Möbius strip)
+//    is left as it is and counted.
+// Triangles with a bad index or point are left alone. Self-intersections,
+// non-manifold edges and vertices and boundary edges are never "fixed":
+// check_surface still reports them after the repair.
+SurfaceRepair repair_surface(TriangleSurface& surface);
+
 }  // namespace tessa

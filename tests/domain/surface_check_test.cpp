@@ -1,0 +1,444 @@
+// The checks and repair of triangle surfaces (tessa/surface.hpp, domain layer):
+// one small hand-built surface per fault, each message checked whole; repair
+// on every repairable one, after which check_surface passes; a large torus,
+// clean and then with one vertex pushed through the tube; and the corpus of
+// tests/domain/bad_surface_checks (OFF files and their expected messages).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "../io/corpus.hpp"
+#include "tessa/error.hpp"
+#include "tessa/surface.hpp"
+
+namespace tessa {
+namespace {
+
+using test::error_of;
+
+TriangleSurface surface(std::vector<Vec3> points, std::vector<std::array<uint32_t, 3>> triangles) {
+  TriangleSurface s;
+  s.points = std::move(points);
+  s.triangles = std::move(triangles);
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+// The unit corner tetrahedron, outward.
+TriangleSurface tetrahedron(Vec3 shift = {}) {
+  return surface(
+      {shift + Vec3{0, 0, 0}, shift + Vec3{1, 0, 0}, shift + Vec3{0, 1, 0}, shift + Vec3{0, 0, 1}},
+      {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
+}
+
+// b's points and triangles appended to a's.
+TriangleSurface joined(TriangleSurface a, const TriangleSurface& b) {
+  const uint32_t base = static_cast<uint32_t>(a.points.size());
+  a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+  for (const auto& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  a.patch.insert(a.patch.end(), b.patch.begin(), b.patch.end());
+  return a;
+}
+
+std::string check_message(const TriangleSurface& s, bool need_closed = true) {
+  return error_of([&] { check_surface(s, "s", need_closed); });
+}
+
+constexpr const char* kPassed = "(read without error)";
+
+TEST(SurfaceCheck, TetrahedronIsClean) {
+  const TriangleSurface s = tetrahedron();
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_TRUE(d.clean(true));
+  EXPECT_TRUE(d.self_intersections_checked);
+  ASSERT_EQ(d.components.size(), 1u);
+  EXPECT_TRUE(d.components[0].closed);
+  EXPECT_EQ(d.components[0].triangle_count, 4u);
+  EXPECT_DOUBLE_EQ(d.components[0].signed_volume, 1.0 / 6.0);
+  EXPECT_EQ(check_message(s), kPassed);
+  TriangleSurface r = s;
+  EXPECT_EQ(repair_surface(r).summary(), "nothing to repair");
+  EXPECT_EQ(r.triangles, s.triangles);
+}
+
+TEST(SurfaceCheck, EmptySurface) {
+  EXPECT_EQ(check_message(TriangleSurface{}), "'s': no triangles");
+  EXPECT_EQ(check_message(TriangleSurface{}, false), "'s': no triangles");
+}
+
+TEST(SurfaceCheck, MissingFace) {
+  TriangleSurface s = tetrahedron();
+  s.triangles.pop_back();
+  s.patch.pop_back();
+  EXPECT_EQ(check_message(s),
+            "'s': not closed: 3 boundary edges (edge 1-2 of triangle 0, edge 1-3 of triangle 1, "
+            "edge 2-3 of triangle 2)");
+  EXPECT_EQ(check_message(s, false), kPassed);  // an open surface is fine
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  ASSERT_EQ(d.components.size(), 1u);
+  EXPECT_FALSE(d.components[0].closed);
+  EXPECT_FALSE(d.repairable());
+}
+
+TEST(SurfaceCheck, ManyBoundaryEdgesListTheFirstFive) {
+  // Two separate triangles and a missing face: 9 boundary edges.
+  TriangleSurface s = tetrahedron();
+  s.triangles.pop_back();
+  s = joined(s, surface({{5, 0, 0}, {6, 0, 0}, {5, 1, 0}, {7, 0, 0}, {8, 0, 0}, {7, 1, 0}},
+                        {{0, 1, 2}, {3, 4, 5}}));
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.boundary_edges.count, 9u);
+  EXPECT_EQ(d.boundary_edges.first.size(), 5u);
+  EXPECT_EQ(check_message(s),
+            "'s': not closed: 9 boundary edges (first: edge 1-2 of triangle 0, edge 1-3 of "
+            "triangle 1, edge 2-3 of triangle 2, edge 4-5 of triangle 3, edge 4-6 of triangle 3)");
+  EXPECT_EQ(d.components.size(), 3u);
+}
+
+TEST(SurfaceCheck, BowTieVertexAndTetrahedraSharingAVertex) {
+  // Two tetrahedra touching at vertex 0 only: a bow-tie, no intersection.
+  TriangleSurface a = tetrahedron();
+  TriangleSurface b = surface({{0, 0, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}},
+                              {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}});
+  TriangleSurface s = joined(a, b);
+  for (auto& t : s.triangles) {
+    for (auto& v : t) {
+      if (v == 4) v = 0;  // the shared vertex
+    }
+  }
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.self_intersections.count, 0u);
+  EXPECT_EQ(d.non_manifold_vertices.count, 1u);
+  EXPECT_EQ(d.boundary_edges.count + d.inconsistent_edges.count + d.coincident_vertices.count, 0u);
+  ASSERT_EQ(d.components.size(), 1u);
+  EXPECT_TRUE(d.components[0].closed);
+  EXPECT_GT(d.components[0].signed_volume, 0.0);
+  EXPECT_EQ(check_message(s), "'s': 1 non-manifold vertex (vertex 0)");
+  EXPECT_EQ(check_message(s, false), "'s': 1 non-manifold vertex (vertex 0)");
+  // Repair orients both tetrahedra (they are outward already) and keeps the
+  // bow-tie.
+  TriangleSurface r = s;
+  const SurfaceRepair rep = repair_surface(r);
+  EXPECT_EQ(rep.summary(), "nothing to repair");
+  EXPECT_EQ(rep.oriented_components, 2u);
+  EXPECT_EQ(check_message(r), "'s': 1 non-manifold vertex (vertex 0)");
+}
+
+TEST(SurfaceCheck, ThreeTrianglesOnOneEdge) {
+  // A fin on edge 1-2 of the tetrahedron.
+  TriangleSurface s = tetrahedron();
+  s.points.push_back({1, 1, 1});
+  s.triangles.push_back({1, 2, 4});
+  s.patch.push_back(2);
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.non_manifold_vertices.count, 0u);  // vertices 1, 2: on the edge, not counted twice
+  EXPECT_EQ(d.self_intersections.count, 0u);
+  EXPECT_EQ(check_message(s),
+            "'s': not closed: 2 boundary edges (edge 1-4 of triangle 4, edge 2-4 of triangle 4); "
+            "1 non-manifold edge (edge 1-2 of triangles 0, 3 and 4)");
+  EXPECT_EQ(check_message(s, false), "'s': 1 non-manifold edge (edge 1-2 of triangles 0, 3 and 4)");
+  TriangleSurface r = s;
+  repair_surface(r);
+  EXPECT_EQ(check_message(r, false), check_message(s, false));  // not repairable
+}
+
+TEST(SurfaceCheck, FlippedFace) {
+  TriangleSurface s = tetrahedron();
+  std::swap(s.triangles[3][1], s.triangles[3][2]);
+  EXPECT_EQ(check_message(s),
+            "'s': 3 inconsistently oriented edges (edge 1-2 of triangles 0 and 3, edge 1-3 of "
+            "triangles 1 and 3, edge 2-3 of triangles 2 and 3); repair would orient consistently");
+  TriangleSurface r = s;
+  const SurfaceRepair rep = repair_surface(r);
+  EXPECT_EQ(rep.summary(), "flipped 1 triangle");
+  EXPECT_EQ(check_message(r), kPassed);
+  EXPECT_EQ(r.triangles, tetrahedron().triangles);
+}
+
+TEST(SurfaceCheck, InsideOutIsOrientedOutward) {
+  TriangleSurface s = tetrahedron();
+  for (auto& t : s.triangles) std::swap(t[1], t[2]);
+  EXPECT_EQ(check_message(s), kPassed);  // consistent: the check does not ask for outward
+  EXPECT_LT(diagnose_surface(s).components[0].signed_volume, 0.0);
+  const SurfaceRepair rep = repair_surface(s);
+  EXPECT_EQ(rep.summary(), "flipped 4 triangles");
+  EXPECT_EQ(s.triangles, tetrahedron().triangles);
+}
+
+// The bottom face split at m = (0.5, 0.5, 0) on edge 1-2, with the needle
+// (2, 1, m) closing the surface: triangle 5 is exactly collinear.
+TriangleSurface needle() {
+  return surface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0.5, 0}},
+                 {{0, 2, 4}, {0, 4, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {2, 1, 4}});
+}
+
+TEST(SurfaceCheck, DegenerateNeedle) {
+  const TriangleSurface s = needle();
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_TRUE(d.components[0].closed);
+  // Vertex 4 is a T-junction on edge 1-2 of triangle 4: triangles 0 and 1
+  // touch triangle 4 along that edge, not in a shared edge. That is a fault of
+  // its own, which dropping the needle does not remove.
+  EXPECT_EQ(check_message(s),
+            "'s': 1 degenerate triangle (triangle 5); 2 self-intersections (triangles 0 and 4, "
+            "triangles 1 and 4); repair would drop degenerate triangles");
+  // Repair does not split edges: the crack along edge 1-2 is reported.
+  TriangleSurface r = s;
+  EXPECT_EQ(repair_surface(r).summary(), "dropped 1 degenerate triangle");
+  EXPECT_EQ(check_message(r),
+            "'s': not closed: 3 boundary edges (edge 1-2 of triangle 4, edge 1-4 of triangle 1, "
+            "edge 2-4 of triangle 0); 2 self-intersections (triangles 0 and 4, triangles 1 and 4)");
+}
+
+// A needle that merging coincident vertices turns into a repeated index:
+// repair closes the surface.
+TEST(SurfaceCheck, NeedleOnCoincidentVertices) {
+  TriangleSurface s = tetrahedron();
+  s.points.push_back({1, 0, 0});  // vertex 4 = vertex 1
+  s.triangles[3] = {4, 2, 3};
+  s.triangles.push_back({1, 2, 4});  // collinear: 4 and 1 coincide
+  s.patch.push_back(1);
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.degenerate_triangles.count, 1u);
+  EXPECT_EQ(d.coincident_vertices.count, 1u);
+  EXPECT_EQ(d.self_intersections.count, 0u);
+  const SurfaceRepair rep = repair_surface(s);
+  EXPECT_EQ(rep.summary(), "merged 1 vertex, dropped 1 degenerate triangle");
+  EXPECT_EQ(check_message(s), kPassed);
+}
+
+TEST(SurfaceCheck, RepeatedIndexTriangle) {
+  TriangleSurface s = tetrahedron();
+  s.triangles.push_back({1, 1, 2});
+  s.patch.push_back(1);
+  EXPECT_EQ(check_message(s),
+            "'s': 1 triangle with a repeated vertex (triangle 4); repair would drop degenerate "
+            "triangles");
+  EXPECT_EQ(repair_surface(s).summary(), "dropped 1 degenerate triangle");
+  EXPECT_EQ(check_message(s), kPassed);
+}
+
+TEST(SurfaceCheck, CoincidentVertices) {
+  // Vertex 3 again as 4 (with -0.0), used by face 2; and a needle (3, 4, 1)
+  // that merging makes a repeated-index triangle.
+  TriangleSurface s = tetrahedron();
+  s.points.push_back({-0.0, 0, 1});
+  s.triangles[2] = {0, 4, 2};
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.self_intersections.count, 0u);  // shared through the coincident vertex
+  EXPECT_EQ(check_message(s),
+            "'s': not closed: 4 boundary edges (edge 0-3 of triangle 1, edge 0-4 of triangle 2, "
+            "edge 2-3 of triangle 3, edge 2-4 of triangle 2); 1 coincident vertex (vertices 3 and "
+            "4); repair would merge coincident vertices");
+  s.triangles.push_back({3, 4, 1});
+  s.patch.push_back(1);
+  EXPECT_EQ(diagnose_surface(s).degenerate_triangles.count, 1u);
+  const SurfaceRepair rep = repair_surface(s);
+  EXPECT_EQ(rep.summary(), "merged 1 vertex, dropped 1 degenerate triangle");
+  EXPECT_EQ(check_message(s), kPassed);
+  EXPECT_EQ(s.points.size(), 5u);  // points are kept
+  EXPECT_EQ(s.triangles, tetrahedron().triangles);
+}
+
+TEST(SurfaceCheck, DuplicateTriangles) {
+  TriangleSurface s = tetrahedron();
+  s.triangles.push_back({3, 2, 1});  // face 3 reversed
+  s.triangles.push_back({2, 3, 1});  // face 3 again
+  s.patch = {1, 1, 1, 1, 7, 8};
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.duplicate_triangles.count, 2u);
+  EXPECT_EQ(d.self_intersections.count, 0u);  // duplicates are not intersections too
+  EXPECT_EQ(check_message(s),
+            "'s': 3 non-manifold edges (edge 1-2 of triangles 0, 3, 4 and 5, edge 1-3 of "
+            "triangles 1, 3, 4 and 5, edge 2-3 of triangles 2, 3, 4 and 5); 2 duplicate triangles "
+            "(triangle 4 repeats 3, triangle 5 repeats 3); repair would drop duplicate triangles");
+  const SurfaceRepair rep = repair_surface(s);
+  EXPECT_EQ(rep.summary(), "dropped 2 duplicate triangles");
+  EXPECT_EQ(check_message(s), kPassed);
+  EXPECT_EQ(s.patch, std::vector<int>(4, 1));
+}
+
+TEST(SurfaceCheck, IntersectingTetrahedra) {
+  const TriangleSurface s = joined(tetrahedron(), tetrahedron({0.25, 0.25, 0.25}));
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.components.size(), 2u);
+  EXPECT_GT(d.self_intersections.count, 0u);
+  // Face 3 (x + y + z = 1) is cut by the three faces of the shifted copy
+  // through its corner (0.25, 0.25, 0.25), and by nothing else of it.
+  EXPECT_EQ(check_message(s),
+            "'s': 3 self-intersections (triangles 3 and 4, triangles 3 and 5, triangles 3 and 6)");
+  EXPECT_FALSE(diagnose_surface(s, false).self_intersections_checked);
+  EXPECT_TRUE(diagnose_surface(s, false).clean(true));
+  TriangleSurface r = s;
+  EXPECT_EQ(repair_surface(r).summary(), "nothing to repair");
+  EXPECT_EQ(check_message(r), check_message(s));  // never "fixed"
+}
+
+TEST(SurfaceCheck, FoldedPairOnASharedEdge) {
+  // Two triangles on edge 0-1 in the plane z = 0, the second folded over the
+  // first; and flat (not folded) for contrast.
+  TriangleSurface folded =
+      surface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.5, 0.5, 0}}, {{0, 1, 2}, {1, 0, 3}});
+  EXPECT_EQ(check_message(folded, false), "'s': 1 self-intersection (triangles 0 and 1)");
+  TriangleSurface flat = folded;
+  flat.points[3] = {0.5, -0.5, 0};
+  EXPECT_EQ(check_message(flat, false), kPassed);
+  // Bent out of the plane: fine too.
+  flat.points[3] = {0.5, 0.5, 1e-9};
+  EXPECT_EQ(check_message(flat, false), kPassed);
+}
+
+TEST(SurfaceCheck, CoplanarOverlaps) {
+  // No shared vertex; then sharing vertex 0, one inside the other's corner;
+  // then sharing vertex 0, side by side.
+  TriangleSurface apart =
+      surface({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0.5, 0.5, 0}, {3, 0.5, 0}, {0.5, 3, 0}},
+              {{0, 1, 2}, {3, 4, 5}});
+  EXPECT_EQ(check_message(apart, false), "'s': 1 self-intersection (triangles 0 and 1)");
+  TriangleSurface nested =
+      surface({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {1, 0.2, 0}, {0.2, 1, 0}}, {{0, 1, 2}, {0, 3, 4}});
+  EXPECT_EQ(check_message(nested, false),
+            "'s': 1 non-manifold vertex (vertex 0); 1 self-intersection (triangles 0 and 1)");
+  TriangleSurface side =
+      surface({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {-1, 0, 0}, {0, -1, 0}}, {{0, 1, 2}, {0, 3, 4}});
+  EXPECT_EQ(check_message(side, false), "'s': 1 non-manifold vertex (vertex 0)");
+}
+
+TEST(SurfaceCheck, BadPointsAndIndices) {
+  TriangleSurface s = tetrahedron();
+  s.points[3] = {std::nan(""), 0, 1};
+  s.triangles.push_back({0, 1, 9});
+  s.patch.push_back(1);
+  EXPECT_EQ(check_message(s),
+            "'s': 1 point not finite or out of range (point 3); 1 triangle with a vertex index not "
+            "below the 4 points (triangle 4)");
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.degenerate_triangles.count, 0u);  // not decided on a bad point
+  TriangleSurface r = s;
+  EXPECT_EQ(repair_surface(r).summary(), "nothing to repair");
+  EXPECT_EQ(r.triangles, s.triangles);
+}
+
+// A Möbius strip of 10 quads: consistent locally, not globally.
+TEST(SurfaceCheck, MoebiusStripCannotBeOriented) {
+  const int n = 10;
+  std::vector<Vec3> points;
+  for (int i = 0; i < n; ++i) {
+    const double t = 2 * std::numbers::pi * i / n;
+    for (double w : {-1.0, 1.0}) {
+      const double r = 3 + w * std::cos(t / 2);
+      points.push_back({r * std::cos(t), r * std::sin(t), w * std::sin(t / 2)});
+    }
+  }
+  std::vector<std::array<uint32_t, 3>> triangles;
+  for (int i = 0; i < n; ++i) {
+    const uint32_t a = 2 * i, b = 2 * i + 1;
+    // The last quad joins the first with its two sides exchanged.
+    const uint32_t c = i + 1 < n ? 2 * i + 2 : 1, d = i + 1 < n ? 2 * i + 3 : 0;
+    triangles.push_back({a, b, c});
+    triangles.push_back({b, d, c});
+  }
+  TriangleSurface s = surface(points, triangles);
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.inconsistent_edges.count, 1u);
+  EXPECT_EQ(d.self_intersections.count, 0u);
+  EXPECT_EQ(d.boundary_edges.count, 2u * n);
+  const SurfaceRepair rep = repair_surface(s);
+  EXPECT_EQ(rep.unorientable_components, 1u);
+  EXPECT_EQ(rep.flipped_triangles, 0u);
+  EXPECT_EQ(rep.summary(), "nothing to repair; 1 piece could not be oriented (triangle 0)");
+  EXPECT_EQ(s.triangles, triangles);
+}
+
+// A torus of 2 nu nv triangles (R = 3, r = 1), outward.
+TriangleSurface torus(int nu, int nv) {
+  TriangleSurface s;
+  for (int i = 0; i < nu; ++i) {
+    const double u = 2 * std::numbers::pi * i / nu;
+    for (int j = 0; j < nv; ++j) {
+      const double v = 2 * std::numbers::pi * j / nv;
+      const double r = 3 + std::cos(v);
+      s.points.push_back({r * std::cos(u), r * std::sin(u), std::sin(v)});
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<uint32_t>((i % nu) * nv + (j % nv)); };
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+TEST(SurfaceCheck, LargeTorus) {
+  TriangleSurface s = torus(400, 125);  // 100000 triangles
+  ASSERT_EQ(s.triangles.size(), 100000u);
+  auto t0 = std::chrono::steady_clock::now();
+  SurfaceDiagnosis d = diagnose_surface(s);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("diagnose_surface, torus of %zu triangles: %.1f ms\n", s.triangles.size(), ms);
+  EXPECT_TRUE(d.clean(true)) << describe_faults(d, true);
+  ASSERT_EQ(d.components.size(), 1u);
+  EXPECT_TRUE(d.components[0].closed);
+  EXPECT_GT(d.components[0].signed_volume, 0.0);
+  EXPECT_NEAR(d.components[0].signed_volume, 2 * std::numbers::pi * std::numbers::pi * 3, 0.1);
+
+  // Vertex (0, 0) at (4, 0, 0) pushed through the tube's inner wall (x = 2).
+  s.points[0] = {1.5, 0, 0};
+  t0 = std::chrono::steady_clock::now();
+  d = diagnose_surface(s);
+  std::printf(
+      "diagnose_surface, torus with a spike: %.1f ms\n",
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  EXPECT_GT(d.self_intersections.count, 0u);
+  EXPECT_EQ(d.boundary_edges.count + d.degenerate_triangles.count, 0u);
+  // Every pair reported has a triangle around vertex 0.
+  for (const SurfaceIdPair& p : d.self_intersections.first) {
+    const auto& a = s.triangles[p.first];
+    const auto& b = s.triangles[p.second];
+    auto has0 = [](const std::array<uint32_t, 3>& t) {
+      return t[0] == 0 || t[1] == 0 || t[2] == 0;
+    };
+    EXPECT_TRUE(has0(a) || has0(b)) << p.first << " " << p.second;
+  }
+  TriangleSurface r = torus(400, 125);
+  for (auto& t : r.triangles) std::swap(t[1], t[2]);
+  t0 = std::chrono::steady_clock::now();
+  const SurfaceRepair rep = repair_surface(r);
+  std::printf(
+      "repair_surface, inside-out torus: %.1f ms\n",
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  EXPECT_EQ(rep.flipped_triangles, 100000u);
+  EXPECT_EQ(r.triangles, torus(400, 125).triangles);
+}
+
+const std::string kCorpus = std::string(TESSA_SOURCE_DIR) + "/tests/domain/bad_surface_checks";
+
+TEST(SurfaceCheckCorpus, BadSurfacesGiveTheirMessage) {
+  const auto expected = test::expected_messages(kCorpus);
+  EXPECT_GE(expected.size(), 8u);
+  for (const auto& [name, message] : expected) {
+    const std::string path = kCorpus + "/" + name;
+    ASSERT_TRUE(std::filesystem::is_regular_file(path)) << "expected.tsv lists a missing " << name;
+    const TriangleSurface s = read_off(path);
+    EXPECT_EQ(error_of([&] { check_surface(s, name, true); }), message) << name;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(kCorpus)) {
+    const std::string name = entry.path().filename().string();
+    if (name != "expected.tsv") {
+      EXPECT_TRUE(expected.count(name)) << name << " is not in expected.tsv";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tessa
