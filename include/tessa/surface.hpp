@@ -169,7 +169,8 @@ struct SurfaceDiagnosis {
 // Diagnoses the surface (any TriangleSurface: a hand-built one may break the
 // readers' promises). Exact: collinearity and intersections are decided with
 // the exact predicates. self_intersections = false skips that search (the
-// only part that is not linear in the size, O(n log n) in practice).
+// only part that is not linear in the size, O(n log n) in practice). Throws
+// LimitError past 2^30 triangles or 2^32 points, nothing else.
 SurfaceDiagnosis diagnose_surface(const TriangleSurface& surface, bool self_intersections = true);
 
 // The faults of a diagnosis as text: "; "-separated kinds, each with its count

@@ -140,6 +140,7 @@ SurfaceDiagnosis diagnose_surface(const TriangleSurface& surface, bool self_inte
   const std::vector<Vec3>& points = surface.points;
   const std::vector<SurfaceTriangle>& triangles = surface.triangles;
   const size_t np = points.size(), nt = triangles.size();
+  domain::check_surface_size(nt, np);
   SurfaceDiagnosis d;
   d.point_count = np;
   d.triangle_count = nt;

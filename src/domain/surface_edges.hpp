@@ -7,8 +7,11 @@
 #include <array>
 #include <cstdint>
 #include <numeric>
+#include <string>
 #include <utility>
 #include <vector>
+
+#include "tessa/error.hpp"
 
 namespace tessa::domain {
 
@@ -53,6 +56,17 @@ inline std::vector<EdgeUse> sorted_edge_uses(const std::vector<SurfaceTriangle>&
     return x.key < y.key || (x.key == y.key && x.triangle < y.triangle);
   });
   return uses;
+}
+
+// The checks number triangle corners 3 t + c in uint32_t: refuse a surface
+// where that overflows (LimitError), long before memory would.
+inline void check_surface_size(size_t triangle_count, size_t point_count) {
+  constexpr size_t kMax = size_t{1} << 30;
+  if (triangle_count >= kMax || point_count >= (size_t{1} << 32)) {
+    throw LimitError("surface checks: " + std::to_string(triangle_count) + " triangles and " +
+                     std::to_string(point_count) + " points, more than 2^30 triangles or 2^32 " +
+                     "points");
+  }
 }
 
 // Union-find with path halving; union by smaller root id, so a set's root is

@@ -201,6 +201,7 @@ std::string SurfaceRepair::summary() const {
 }
 
 SurfaceRepair repair_surface(TriangleSurface& s) {
+  domain::check_surface_size(s.triangles.size(), s.points.size());
   SurfaceRepair r;
   r.merged_vertices = merge_coincident(s);
 

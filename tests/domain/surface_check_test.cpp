@@ -5,15 +5,19 @@
 // tests/domain/bad_surface_checks (OFF files and their expected messages).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "../io/corpus.hpp"
+#include "geometry/predicates.hpp"
+#include "geometry/triangle_intersection.hpp"
 #include "tessa/error.hpp"
 #include "tessa/surface.hpp"
 
@@ -419,6 +423,89 @@ TEST(SurfaceCheck, LargeTorus) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   EXPECT_EQ(rep.flipped_triangles, 100000u);
   EXPECT_EQ(r.triangles, torus(400, 125).triangles);
+}
+
+// The tree's candidates and the per-pair dispatch against every pair: a
+// torus crumpled by random moves (many intersections, folds and touching
+// pairs), with a few vertices moved onto others (coincident vertices).
+TEST(SurfaceCheck, SelfIntersectionsMatchBruteForce) {
+  TriangleSurface s = torus(24, 12);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> move(-0.4, 0.4);
+  for (Vec3& p : s.points) p += Vec3{move(rng), move(rng), move(rng)};
+  s.points[7] = s.points[100];
+  s.points[30] = s.points[31];
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  // Canonical ids as the check defines them: the smallest with equal coordinates.
+  std::vector<uint32_t> canonical(s.points.size());
+  for (uint32_t v = 0; v < s.points.size(); ++v) {
+    canonical[v] = v;
+    for (uint32_t w = 0; w < v; ++w) {
+      if (s.points[w] == s.points[v]) {
+        canonical[v] = w;
+        break;
+      }
+    }
+  }
+  auto corner = [&](uint32_t t, int k) { return s.points[s.triangles[t][k]]; };
+  std::vector<SurfaceIdPair> found;
+  const uint32_t n = static_cast<uint32_t>(s.triangles.size());
+  for (uint32_t i = 0; i < n; ++i) {
+    if (geometry::collinear(corner(i, 0), corner(i, 1), corner(i, 2))) continue;
+    for (uint32_t j = i + 1; j < n; ++j) {
+      if (geometry::collinear(corner(j, 0), corner(j, 1), corner(j, 2))) continue;
+      std::vector<uint32_t> a, b, shared, own_a, own_b;
+      for (int k = 0; k < 3; ++k) {
+        a.push_back(canonical[s.triangles[i][k]]);
+        b.push_back(canonical[s.triangles[j][k]]);
+      }
+      for (uint32_t v : a) {
+        (std::count(b.begin(), b.end(), v) ? shared : own_a).push_back(v);
+      }
+      for (uint32_t v : b) {
+        if (!std::count(a.begin(), a.end(), v)) own_b.push_back(v);
+      }
+      const auto& p = s.points;
+      bool meet = false;
+      if (shared.empty()) {
+        meet = geometry::triangles_meet(p[a[0]], p[a[1]], p[a[2]], p[b[0]], p[b[1]], p[b[2]]);
+      } else if (shared.size() == 1) {
+        meet = geometry::triangles_meet_beyond_vertex(p[shared[0]], p[own_a[0]], p[own_a[1]],
+                                                      p[own_b[0]], p[own_b[1]]);
+      } else if (shared.size() == 2) {
+        meet = geometry::triangles_meet_beyond_edge(p[shared[0]], p[shared[1]], p[own_a[0]],
+                                                    p[own_b[0]]);
+      }
+      if (meet) found.push_back({i, j});
+    }
+  }
+  EXPECT_GT(found.size(), 20u);
+  EXPECT_EQ(d.self_intersections.count, found.size());
+  found.resize(std::min<size_t>(found.size(), 5));
+  EXPECT_EQ(d.self_intersections.first, found);
+  EXPECT_EQ(d.coincident_vertices.count, 2u);
+}
+
+TEST(SurfaceCheck, RepairIsIdempotent) {
+  TriangleSurface s = torus(30, 10);
+  for (size_t t = 0; t < s.triangles.size(); t += 7)
+    std::swap(s.triangles[t][0], s.triangles[t][1]);
+  // Vertex 3 repeated as a new point, used by the first triangle at 3 only.
+  s.points.push_back(s.points[3]);
+  for (auto& v : *std::find_if(s.triangles.begin(), s.triangles.end(), [](const auto& t) {
+         return std::count(t.begin(), t.end(), 3u) > 0;
+       })) {
+    if (v == 3) v = static_cast<uint32_t>(s.points.size() - 1);
+  }
+  s.triangles.push_back(s.triangles[4]);
+  s.patch.push_back(1);
+  EXPECT_TRUE(diagnose_surface(s).repairable());
+  const SurfaceRepair first = repair_surface(s);
+  EXPECT_EQ(first.summary(), "merged 1 vertex, dropped 1 duplicate triangle, flipped 86 triangles");
+  EXPECT_EQ(check_message(s), kPassed);
+  const TriangleSurface once = s;
+  EXPECT_EQ(repair_surface(s).summary(), "nothing to repair");
+  EXPECT_EQ(s.triangles, once.triangles);
 }
 
 const std::string kCorpus = std::string(TESSA_SOURCE_DIR) + "/tests/domain/bad_surface_checks";
