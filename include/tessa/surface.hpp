@@ -132,6 +132,12 @@ struct SurfaceDiagnosis {
   SurfaceFaults<uint32_t> bad_points;
   // Triangles with a vertex index >= point_count.
   SurfaceFaults<uint32_t> bad_index_triangles;
+  // The patch array: its size when it is not one value per triangle (then
+  // the patches are not checked further), and the triangles whose patch is
+  // below 1.
+  bool patch_size_mismatch = false;
+  size_t patch_size = 0;
+  SurfaceFaults<uint32_t> bad_patch_triangles;
   // Triangles repeating a vertex index (the readers never return one).
   SurfaceFaults<uint32_t> repeated_index_triangles;
   // The edges of the other triangles: used by exactly one triangle, by more

@@ -123,6 +123,7 @@ std::string edge_name(const SurfaceEdge& e) {
 
 bool SurfaceDiagnosis::clean(bool need_closed) const {
   return triangle_count > 0 && bad_points.count == 0 && bad_index_triangles.count == 0 &&
+         !patch_size_mismatch && bad_patch_triangles.count == 0 &&
          repeated_index_triangles.count == 0 && (!need_closed || boundary_edges.count == 0) &&
          non_manifold_edges.count == 0 && inconsistent_edges.count == 0 &&
          non_manifold_vertices.count == 0 && degenerate_triangles.count == 0 &&
@@ -144,6 +145,14 @@ SurfaceDiagnosis diagnose_surface(const TriangleSurface& surface, bool self_inte
   SurfaceDiagnosis d;
   d.point_count = np;
   d.triangle_count = nt;
+
+  d.patch_size = surface.patch.size();
+  d.patch_size_mismatch = d.patch_size != nt;
+  if (!d.patch_size_mismatch) {
+    for (size_t t = 0; t < nt; ++t) {
+      if (surface.patch[t] < 1) add(d.bad_patch_triangles, static_cast<uint32_t>(t));
+    }
+  }
 
   // Which triangles the topology can use, which points are used.
   std::vector<uint8_t> usable(nt, 0), used(np, 0);
@@ -363,6 +372,14 @@ std::string describe_faults(const SurfaceDiagnosis& d, bool need_closed) {
         " with a vertex index not below the " + std::to_string(d.point_count) + " points";
     parts.push_back(describe(d.bad_index_triangles, ("triangle" + below).c_str(),
                              ("triangles" + below).c_str(), id("triangle")));
+  }
+  if (d.patch_size_mismatch) {
+    parts.push_back(plural(d.patch_size, "patch", "patches") + " for " +
+                    plural(d.triangle_count, "triangle", "triangles"));
+  }
+  if (d.bad_patch_triangles.count > 0) {
+    parts.push_back(describe(d.bad_patch_triangles, "triangle with a patch below 1",
+                             "triangles with a patch below 1", id("triangle")));
   }
   if (need_closed && d.boundary_edges.count > 0) {
     parts.push_back("not closed: " +

@@ -94,6 +94,7 @@ TEST(SurfaceCheck, ManyBoundaryEdgesListTheFirstFive) {
   // Two separate triangles and a missing face: 9 boundary edges.
   TriangleSurface s = tetrahedron();
   s.triangles.pop_back();
+  s.patch.pop_back();
   s = joined(s, surface({{5, 0, 0}, {6, 0, 0}, {5, 1, 0}, {7, 0, 0}, {8, 0, 0}, {7, 1, 0}},
                         {{0, 1, 2}, {3, 4, 5}}));
   const SurfaceDiagnosis d = diagnose_surface(s);
@@ -327,6 +328,52 @@ TEST(SurfaceCheck, BadPointsAndIndices) {
   TriangleSurface r = s;
   EXPECT_EQ(repair_surface(r).summary(), "nothing to repair");
   EXPECT_EQ(r.triangles, s.triangles);
+}
+
+TEST(SurfaceCheck, Patches) {
+  TriangleSurface s = tetrahedron();
+  s.patch = {1, 0, 2, -4};
+  EXPECT_EQ(check_message(s), "'s': 2 triangles with a patch below 1 (triangle 1, triangle 3)");
+  s.patch.clear();
+  EXPECT_EQ(check_message(s), "'s': 0 patches for 4 triangles");
+  // Repair keeps a patch array of the wrong size as it is.
+  s.triangles.push_back(s.triangles[0]);
+  EXPECT_EQ(repair_surface(s).summary(), "dropped 1 duplicate triangle");
+  EXPECT_TRUE(s.patch.empty());
+}
+
+// Random small surfaces on a 3x3x3 grid, with repeated and out-of-range
+// indices and a non-finite point: diagnosis and repair never fail, and after
+// a repair nothing repairable is left (unless a piece could not be oriented).
+TEST(SurfaceCheck, RandomSurfacesRepairToNothingRepairable) {
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> coord(0, 2), count(1, 30);
+  for (int round = 0; round < 300; ++round) {
+    TriangleSurface s;
+    const int np = count(rng);
+    for (int i = 0; i < np; ++i) {
+      s.points.push_back({double(coord(rng)), double(coord(rng)), double(coord(rng))});
+    }
+    if (round % 5 == 0) s.points[0].y = std::nan("");
+    std::uniform_int_distribution<uint32_t> index(0, static_cast<uint32_t>(np + (round % 7 == 0)));
+    const int nt = count(rng);
+    for (int t = 0; t < nt; ++t) s.triangles.push_back({index(rng), index(rng), index(rng)});
+    s.patch.assign(s.triangles.size(), 1);
+    const SurfaceDiagnosis before = diagnose_surface(s);
+    const std::string message = describe_faults(before, true);
+    EXPECT_EQ(message.find('\n'), std::string::npos);
+    const SurfaceRepair r = repair_surface(s);
+    const SurfaceDiagnosis after = diagnose_surface(s);
+    EXPECT_EQ(after.coincident_vertices.count, 0u) << round;
+    EXPECT_EQ(after.degenerate_triangles.count, 0u) << round;
+    EXPECT_EQ(after.repeated_index_triangles.count, 0u) << round;
+    EXPECT_EQ(after.duplicate_triangles.count, 0u) << round;
+    if (r.unorientable_components == 0) {
+      EXPECT_EQ(after.inconsistent_edges.count, 0u) << round;
+    }
+    EXPECT_EQ(after.bad_index_triangles.count, before.bad_index_triangles.count) << round;
+    EXPECT_EQ(repair_surface(s).summary().rfind("nothing to repair", 0), 0u) << round;
+  }
 }
 
 // A Möbius strip of 10 quads: consistent locally, not globally.
