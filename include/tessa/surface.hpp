@@ -225,7 +225,8 @@ struct SurfaceRepair {
 //    smallest triangle: outward (positive signed volume) when the piece is
 //    closed (each of its edges used by two of its triangles), as its smallest
 //    triangle is when open. A piece that cannot be oriented (a Möbius strip)
-//    is left as it is and counted.
+//    is left as it is and counted. Each closed piece is turned outward on its
+//    own: a cavity's surface then faces into the solid around it.
 // Triangles with a bad index or point are left alone. Self-intersections,
 // non-manifold edges and vertices and boundary edges are never "fixed":
 // check_surface still reports them after the repair.

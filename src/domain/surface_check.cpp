@@ -16,7 +16,6 @@
 #include "geometry/triangle_tree.hpp"
 #include "tessa/error.hpp"
 #include "tessa/surface.hpp"
-#include "util/format.hpp"
 
 namespace tessa {
 namespace {
@@ -189,19 +188,21 @@ SurfaceDiagnosis diagnose_surface(const TriangleSurface& surface, bool self_inte
     size_t j = i + 1;
     while (j < uses.size() && uses[j].key == uses[i].key) ++j;
     const size_t k = j - i;
-    auto edge = [&] {
-      SurfaceEdge e{uses[i].v0(), uses[i].v1(), {}};
+    // Counted, and named while fewer than kExamples are.
+    auto add_edge = [&](SurfaceFaults<SurfaceEdge>& faults) {
+      ++faults.count;
+      if (faults.first.size() >= SurfaceFaults<SurfaceEdge>::kExamples) return;
+      SurfaceEdge& e = faults.first.emplace_back(SurfaceEdge{uses[i].v0(), uses[i].v1(), {}});
       for (size_t u = i; u < j; ++u) e.triangles.push_back(uses[u].triangle);
-      return e;
     };
     if (k == 1) {
-      add(d.boundary_edges, edge());
+      add_edge(d.boundary_edges);
       has_boundary_edge[uses[i].triangle] = 1;
     } else if (k > 2) {
-      add(d.non_manifold_edges, edge());
+      add_edge(d.non_manifold_edges);
       on_non_manifold_edge[uses[i].v0()] = on_non_manifold_edge[uses[i].v1()] = 1;
     } else {
-      if (uses[i].forward == uses[i + 1].forward) add(d.inconsistent_edges, edge());
+      if (uses[i].forward == uses[i + 1].forward) add_edge(d.inconsistent_edges);
       // The corner of the edge's first vertex in each triangle, and of its
       // second: corner c of triangle t is slot 3t + c.
       const EdgeUse& x = uses[i];
