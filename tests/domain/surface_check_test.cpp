@@ -376,6 +376,30 @@ TEST(SurfaceCheck, RandomSurfacesRepairToNothingRepairable) {
   }
 }
 
+// Two tetrahedra sharing edge 0-1 (four triangles on it), the second inside
+// out: each is a closed piece of its own, and repair turns it outward.
+TEST(SurfaceCheck, TetrahedraSharingAnEdgeAreOrientedApart) {
+  TriangleSurface s = tetrahedron();
+  s.points.push_back({0, -1, 0});  // 4
+  s.points.push_back({0, 0, -1});  // 5
+  // The first turned half a turn about the x axis, inside out.
+  for (std::array<uint32_t, 3> t :
+       {std::array<uint32_t, 3>{0, 1, 4}, {0, 5, 1}, {0, 4, 5}, {1, 5, 4}}) {
+    s.triangles.push_back(t);
+    s.patch.push_back(2);
+  }
+  const SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_EQ(d.self_intersections.count, 0u);
+  EXPECT_EQ(d.inconsistent_edges.count, 0u);  // the shared edge is non-manifold, not compared
+  EXPECT_EQ(check_message(s), "'s': 1 non-manifold edge (edge 0-1 of triangles 0, 1, 4 and 5)");
+  const SurfaceRepair rep = repair_surface(s);
+  EXPECT_EQ(rep.summary(), "flipped 4 triangles");
+  EXPECT_EQ(rep.oriented_components, 2u);
+  ASSERT_EQ(s.triangles.size(), 8u);
+  EXPECT_EQ(s.triangles[4], (std::array<uint32_t, 3>{0, 4, 1}));
+  EXPECT_EQ(s.patch[4], 2);
+}
+
 // A Möbius strip of 10 quads: consistent locally, not globally.
 TEST(SurfaceCheck, MoebiusStripCannotBeOriented) {
   const int n = 10;
