@@ -92,7 +92,7 @@ TEST(TrianglePairs, SharedVertexCases) {
   EXPECT_TRUE(triangles_meet_beyond_vertex(v, p1, p2, {1, 0, 0}, {0, -1, 0}));
   // Only the shared vertex in common, the other touching at v's edge line.
   EXPECT_FALSE(triangles_meet_beyond_vertex(v, p1, p2, {-1, 0, 0}, {-1, -1, 1}));
-  // Crossing away from v without either far edge... the far edge pierces.
+  // Standing on the first through v: its far edge pierces the first.
   EXPECT_TRUE(triangles_meet_beyond_vertex(v, p1, p2, {0.5, 0.5, -1}, {0.5, 0.5, 1}));
 }
 
