@@ -29,6 +29,9 @@ tessa_bench(bench_demo)
 # The triangle AABB tree of the coming polyhedral oracle: build time and
 # queries/s on a ~100k-triangle torus (a CGAL AABB_tree peer can sit beside it).
 tessa_bench(bench_triangle_tree)
+# The surface checks and repair on the same kind of torus (diagnose with and
+# without the self-intersection search, repair of the torus inside out).
+tessa_bench(bench_surface_check)
 
 # Implicit-domain meshing (the manual's "Implicit Function" table): Tessa's
 # make_mesh and CGAL Mesh_3 on the same function and criteria

@@ -1,14 +1,13 @@
 // The checks and repair of triangle surfaces (tessa/surface.hpp, domain layer):
 // one small hand-built surface per fault, each message checked whole; repair
-// on every repairable one, after which check_surface passes; a large torus,
-// clean and then with one vertex pushed through the tube; and the corpus of
+// on every repairable one, after which check_surface passes; a torus of 100k
+// triangles, clean and then with one vertex pushed through the tube; the
+// self-intersection search against every pair; and the corpus of
 // tests/domain/bad_surface_checks (OFF files and their expected messages).
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <random>
@@ -453,45 +452,31 @@ TriangleSurface torus(int nu, int nv) {
   return s;
 }
 
+// Correctness at scale (bench/bench_surface_check times the same surface).
 TEST(SurfaceCheck, LargeTorus) {
   TriangleSurface s = torus(400, 125);  // 100000 triangles
   ASSERT_EQ(s.triangles.size(), 100000u);
-  auto t0 = std::chrono::steady_clock::now();
   SurfaceDiagnosis d = diagnose_surface(s);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("diagnose_surface, torus of %zu triangles: %.1f ms\n", s.triangles.size(), ms);
   EXPECT_TRUE(d.clean(true)) << describe_faults(d, true);
   ASSERT_EQ(d.components.size(), 1u);
   EXPECT_TRUE(d.components[0].closed);
-  EXPECT_GT(d.components[0].signed_volume, 0.0);
   EXPECT_NEAR(d.components[0].signed_volume, 2 * std::numbers::pi * std::numbers::pi * 3, 0.1);
 
   // Vertex (0, 0) at (4, 0, 0) pushed through the tube's inner wall (x = 2).
   s.points[0] = {1.5, 0, 0};
-  t0 = std::chrono::steady_clock::now();
   d = diagnose_surface(s);
-  std::printf(
-      "diagnose_surface, torus with a spike: %.1f ms\n",
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   EXPECT_GT(d.self_intersections.count, 0u);
   EXPECT_EQ(d.boundary_edges.count + d.degenerate_triangles.count, 0u);
   // Every pair reported has a triangle around vertex 0.
+  auto has0 = [](const std::array<uint32_t, 3>& t) { return t[0] == 0 || t[1] == 0 || t[2] == 0; };
   for (const SurfaceIdPair& p : d.self_intersections.first) {
-    const auto& a = s.triangles[p.first];
-    const auto& b = s.triangles[p.second];
-    auto has0 = [](const std::array<uint32_t, 3>& t) {
-      return t[0] == 0 || t[1] == 0 || t[2] == 0;
-    };
-    EXPECT_TRUE(has0(a) || has0(b)) << p.first << " " << p.second;
+    EXPECT_TRUE(has0(s.triangles[p.first]) || has0(s.triangles[p.second]))
+        << p.first << " " << p.second;
   }
+
   TriangleSurface r = torus(400, 125);
   for (auto& t : r.triangles) std::swap(t[1], t[2]);
-  t0 = std::chrono::steady_clock::now();
   const SurfaceRepair rep = repair_surface(r);
-  std::printf(
-      "repair_surface, inside-out torus: %.1f ms\n",
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   EXPECT_EQ(rep.flipped_triangles, 100000u);
   EXPECT_EQ(r.triangles, torus(400, 125).triangles);
 }
