@@ -111,11 +111,22 @@ std::string describe(const SurfaceFaults<T>& faults, const char* one, const char
   return out + ")";
 }
 
+// "edge 3-7 of triangles 1, 4 and 9"; past kEdgeTriangles triangles, "edge
+// 3-7 of 40 triangles (first: 1, 4, 9, 12)", so that one fan of many
+// triangles on an edge keeps the line short.
+constexpr size_t kEdgeTriangles = 4;
 std::string edge_name(const SurfaceEdge& e) {
-  std::string out = "edge " + std::to_string(e.v0) + "-" + std::to_string(e.v1) + " of triangle";
+  std::string out = "edge " + std::to_string(e.v0) + "-" + std::to_string(e.v1) + " of ";
   std::vector<std::string> ids;
-  for (uint32_t t : e.triangles) ids.push_back(std::to_string(t));
-  return out + (ids.size() == 1 ? " " : "s ") + and_list(ids);
+  for (size_t i = 0; i < e.triangles.size() && i < kEdgeTriangles; ++i) {
+    ids.push_back(std::to_string(e.triangles[i]));
+  }
+  if (e.triangles.size() > kEdgeTriangles) {
+    std::string first;
+    for (const std::string& id : ids) first += (first.empty() ? "" : ", ") + id;
+    return out + std::to_string(e.triangles.size()) + " triangles (first: " + first + ")";
+  }
+  return out + (ids.size() == 1 ? "triangle " : "triangles ") + and_list(ids);
 }
 
 }  // namespace

@@ -152,6 +152,20 @@ TEST(SurfaceCheck, ThreeTrianglesOnOneEdge) {
   EXPECT_EQ(check_message(r, false), check_message(s, false));  // not repairable
 }
 
+// Many triangles on one edge: the message names the first four.
+TEST(SurfaceCheck, ManyTrianglesOnOneEdge) {
+  TriangleSurface s = surface({{0, 0, 0}, {1, 0, 0}}, {});
+  for (uint32_t k = 0; k < 6; ++k) {
+    const double a = 2 * std::numbers::pi * k / 6;
+    s.points.push_back({0.5, std::cos(a), std::sin(a)});
+    s.triangles.push_back({0, 1, k + 2});
+  }
+  s.patch.assign(6, 1);
+  EXPECT_EQ(check_message(s, false),
+            "'s': 1 non-manifold edge (edge 0-1 of 6 triangles (first: 0, 1, 2, 3))");
+  EXPECT_EQ(diagnose_surface(s).non_manifold_edges.first[0].triangles.size(), 6u);
+}
+
 TEST(SurfaceCheck, FlippedFace) {
   TriangleSurface s = tetrahedron();
   std::swap(s.triangles[3][1], s.triangles[3][2]);
