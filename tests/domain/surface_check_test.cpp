@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <random>
 #include <string>
@@ -493,6 +494,58 @@ TEST(SurfaceCheck, LargeTorus) {
   const SurfaceRepair rep = repair_surface(r);
   EXPECT_EQ(rep.flipped_triangles, 100000u);
   EXPECT_EQ(r.triangles, torus(400, 125).triangles);
+}
+
+// The unit cube's surface, each face an n x n grid of squares cut in two,
+// outward: every candidate pair of a face is coplanar.
+TriangleSurface grid_cube(int n) {
+  TriangleSurface s;
+  std::map<std::array<int, 3>, uint32_t> ids;
+  auto id = [&](std::array<int, 3> g) {
+    const auto [it, fresh] = ids.emplace(g, static_cast<uint32_t>(s.points.size()));
+    if (fresh) s.points.push_back({g[0] / double(n), g[1] / double(n), g[2] / double(n)});
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          auto g = [&](int a, int b) {
+            std::array<int, 3> p{};
+            p[axis] = side * n;
+            p[(axis + 1) % 3] = a;
+            p[(axis + 2) % 3] = b;
+            return id(p);
+          };
+          const uint32_t a = g(i, j), b = g(i + 1, j), c = g(i + 1, j + 1), d = g(i, j + 1);
+          if (side == 1) {
+            s.triangles.push_back({a, b, c});
+            s.triangles.push_back({a, c, d});
+          } else {
+            s.triangles.push_back({a, c, b});
+            s.triangles.push_back({a, d, c});
+          }
+        }
+      }
+    }
+  }
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+TEST(SurfaceCheck, FlatFaces) {
+  TriangleSurface s = grid_cube(12);
+  SurfaceDiagnosis d = diagnose_surface(s);
+  EXPECT_TRUE(d.clean(true)) << describe_faults(d, true);
+  EXPECT_NEAR(d.components[0].signed_volume, 1.0, 1e-12);
+  // A vertex inside the face z = 0 slid, in the face, past its neighbours:
+  // its triangles fold over theirs (coplanar overlaps only).
+  for (Vec3& p : s.points) {
+    if (p == Vec3{5.0 / 12, 5.0 / 12, 0}) p = {7.5 / 12, 6.5 / 12, 0};
+  }
+  d = diagnose_surface(s);
+  EXPECT_GT(d.self_intersections.count, 3u);
+  EXPECT_EQ(d.boundary_edges.count + d.inconsistent_edges.count, 0u);
 }
 
 // The tree's candidates and the per-pair dispatch against every pair: a

@@ -162,6 +162,17 @@ bool reference_meet_beyond_vertex(const Vec3& v, const Vec3& p1, const Vec3& p2,
       {oracle::q3(p1) - qv, oracle::q3(p2) - qv, qv - oracle::q3(q1), qv - oracle::q3(q2)});
 }
 
+// Two triangles on the edge uv meet elsewhere iff they are coplanar with
+// their far corners on the same side: (v-u) x (p-u) and (v-u) x (q-u) point
+// the same way (in rationals, no projection).
+bool reference_meet_beyond_edge(const Vec3& u, const Vec3& v, const Vec3& p, const Vec3& q) {
+  const oracle::Q3 e = oracle::q3(v) - oracle::q3(u);
+  const oracle::Q3 np = oracle::cross(e, oracle::q3(p) - oracle::q3(u));
+  const oracle::Q3 nq = oracle::cross(e, oracle::q3(q) - oracle::q3(u));
+  const oracle::Q3 c = oracle::cross(np, nq);
+  return c.x == 0 && c.y == 0 && c.z == 0 && oracle::dot(np, nq) > 0;
+}
+
 // Random triangles on a 3x3x3 grid (touching, coplanar and collinear
 // configurations everywhere), against the rational reference.
 TEST(TrianglePairs, GridTrianglesMatchTheReference) {
@@ -177,7 +188,7 @@ TEST(TrianglePairs, GridTrianglesMatchTheReference) {
       if (proper(t[0], t[1], t[2])) return t;
     }
   };
-  int met = 0, shared = 0, shared_met = 0;
+  int met = 0, shared = 0, shared_met = 0, folded = 0;
   for (int i = 0; i < 3000; ++i) {
     const auto a = triangle(), b = triangle();
     bool distinct = true;
@@ -199,11 +210,19 @@ TEST(TrianglePairs, GridTrianglesMatchTheReference) {
       ++shared;
       shared_met += m;
     }
+    // The edge a[0] a[1] shared with a third corner of b's.
+    if (proper(a[0], a[1], b[2])) {
+      const bool m = triangles_meet_beyond_edge(a[0], a[1], a[2], b[2]);
+      EXPECT_EQ(m, reference_meet_beyond_edge(a[0], a[1], a[2], b[2])) << i;
+      EXPECT_EQ(m, triangles_meet_beyond_edge(a[1], a[0], b[2], a[2])) << i;
+      folded += m;
+    }
   }
   // Both answers are common.
   EXPECT_GT(met, 100);
   EXPECT_GT(shared_met, 100);
   EXPECT_GT(shared - shared_met, 100);
+  EXPECT_GT(folded, 30);
 }
 
 }  // namespace
