@@ -1,13 +1,17 @@
 // Benchmark of the surface checks and repair (domain layer, run before a
 // polyhedral domain is built): diagnose_surface with and without the
 // self-intersection search, the tree's candidate pairs, and repair_surface
-// of the same surface inside out, on a torus of about 100k triangles.
+// of the same surface inside out, on a torus of about 100k triangles; then
+// diagnose_surface on a cube whose faces are grids (every candidate pair of a
+// face coplanar) and on a fan around one vertex (all pairs candidates).
 // Usage: bench_surface_check [triangles, default 100000].
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <utility>
@@ -37,6 +41,59 @@ tessa::TriangleSurface torus(size_t triangles) {
       s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
       s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     }
+  }
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+// The unit cube, each face an n x n grid of squares cut in two, outward.
+tessa::TriangleSurface grid_cube(size_t triangles) {
+  const int n = std::max(1, int(std::sqrt(double(triangles) / 12.0)));
+  tessa::TriangleSurface s;
+  std::map<std::array<int, 3>, uint32_t> ids;
+  auto id = [&](std::array<int, 3> g) {
+    const auto [it, fresh] = ids.emplace(g, static_cast<uint32_t>(s.points.size()));
+    if (fresh) s.points.push_back({g[0] / double(n), g[1] / double(n), g[2] / double(n)});
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          auto g = [&](int a, int b) {
+            std::array<int, 3> p{};
+            p[axis] = side * n;
+            p[(axis + 1) % 3] = a;
+            p[(axis + 2) % 3] = b;
+            return id(p);
+          };
+          const uint32_t a = g(i, j), b = g(i + 1, j), c = g(i + 1, j + 1), d = g(i, j + 1);
+          if (side == 1) {
+            s.triangles.push_back({a, b, c});
+            s.triangles.push_back({a, c, d});
+          } else {
+            s.triangles.push_back({a, c, b});
+            s.triangles.push_back({a, d, c});
+          }
+        }
+      }
+    }
+  }
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+// A disk of n triangles around its centre (open).
+tessa::TriangleSurface fan(int n) {
+  tessa::TriangleSurface s;
+  s.points.push_back({0, 0, 0});
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * k / n;
+    s.points.push_back({std::cos(a), std::sin(a), 0});
+  }
+  for (int k = 0; k < n; ++k) {
+    s.triangles.push_back(
+        {0, static_cast<uint32_t>(1 + k), static_cast<uint32_t>(1 + (k + 1) % n)});
   }
   s.patch.assign(s.triangles.size(), 1);
   return s;
@@ -75,4 +132,13 @@ int main(int argc, char** argv) {
   const double repair = milliseconds([&] { r = tessa::repair_surface(inside_out); });
   std::printf("repair_surface, inside out:              %8.1f ms (%s)\n", repair,
               r.summary().c_str());
+  const tessa::TriangleSurface cube = grid_cube(n);
+  const double cube_ms = milliseconds([&] { d = tessa::diagnose_surface(cube); });
+  std::printf("diagnose_surface, grid cube of %zu:    %8.1f ms (clean: %s)\n",
+              cube.triangles.size(), cube_ms, d.clean(true) ? "yes" : "no");
+  for (int k : {2000, 8000}) {
+    const tessa::TriangleSurface f = fan(k);
+    const double fan_ms = milliseconds([&] { d = tessa::diagnose_surface(f); });
+    std::printf("diagnose_surface, fan of %d:            %8.1f ms\n", k, fan_ms);
+  }
 }
