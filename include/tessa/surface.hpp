@@ -111,7 +111,8 @@ struct SurfaceIdPair {
   friend bool operator==(const SurfaceIdPair&, const SurfaceIdPair&) = default;
 };
 
-// A set of triangles connected through shared vertices: its smallest triangle
+// A set of triangles connected through shared vertices (of the triangles with
+// in-range, distinct indices): its smallest triangle
 // id, its number of triangles, whether it is closed (no boundary edge), and
 // its signed volume (sum over its triangles of det[a, b, c] / 6 relative to
 // its first vertex, in double: positive when a closed, consistently oriented
@@ -164,7 +165,8 @@ struct SurfaceDiagnosis {
   // Ordered by their smallest triangle id.
   std::vector<SurfaceComponent> components;
 
-  // No fault (boundary edges allowed unless need_closed).
+  // No fault (boundary edges allowed unless need_closed); false for a surface
+  // without triangles.
   bool clean(bool need_closed) const;
   // True when a fault repair_surface fixes was found (coincident vertices,
   // repeated indices, degenerate or duplicate triangles, inconsistent
@@ -175,8 +177,8 @@ struct SurfaceDiagnosis {
 // Diagnoses the surface (any TriangleSurface: a hand-built one may break the
 // readers' promises). Exact: collinearity and intersections are decided with
 // the exact predicates. self_intersections = false skips that search (the
-// only part that is not linear in the size, O(n log n) in practice). Throws
-// LimitError past 2^30 triangles or 2^32 points, nothing else.
+// only part that is not linear in the size, O(n log n) in practice). A bad
+// surface is no error: only LimitError past 2^30 triangles or 2^32 points.
 SurfaceDiagnosis diagnose_surface(const TriangleSurface& surface, bool self_intersections = true);
 
 // The faults of a diagnosis as text: "; "-separated kinds, each with its count
@@ -185,7 +187,7 @@ SurfaceDiagnosis diagnose_surface(const TriangleSurface& surface, bool self_inte
 // 90)", then, when some are repairable, "; repair would merge coincident
 // vertices, drop degenerate triangles, drop duplicate triangles and orient
 // consistently" (the actions that apply). Boundary edges count only when
-// need_closed. Empty when clean.
+// need_closed. Empty when clean; "no triangles" for an empty surface.
 std::string describe_faults(const SurfaceDiagnosis& diagnosis, bool need_closed);
 
 // Throws InputError with one line, "'NAME': " and the faults of
