@@ -58,6 +58,19 @@ struct PolyhedralInput {
   // Optional; its inside is subdomain 1 (see above). Must be closed.
   std::vector<PolyhedralSurface> bounding;  // empty or one surface
   bool complex = false;
+  // Strict by default: every surface must pass check_surface (exact
+  // self-intersections, non-manifold edges and vertices, inconsistent
+  // orientation, degenerate and duplicate triangles, coincident vertices;
+  // boundary edges in a surface that must be closed: the bounding one, and
+  // the others unless they lie in a bounding surface, form a complex or
+  // `surface_only` says open surfaces are meant), and no two surfaces may
+  // cross. false skips the checks (the caller vouches for the surfaces).
+  bool check = true;
+  // repair_surface on every surface first (not with triangle_sides).
+  bool repair = false;
+  // The domain is for a surface-only run (MeshOptions::surface_only): open
+  // surfaces outside any bounding surface are what is meshed.
+  bool surface_only = false;
 };
 
 // Patches: each distinct (surface, the surface's own patch id, subdomain pair)
@@ -68,14 +81,15 @@ struct PolyhedralInput {
 // sees every triangle: a segment that crosses a surface twice, or an open one,
 // reports a crossing (Domain::crossings_follow_labels is false).
 //
-// Throws InputError naming the surface for: no surface, an empty surface,
+// Throws InputError naming the surface for: a failed check (the message of
+// check_surface; for two surfaces that cross, both names and the first pair
+// of triangles), no surface, an empty surface,
 // points out of the supported range, a closed solid wanted where the surface
 // has a boundary (a bounding surface; or, in a complex, a subdomain whose
 // triangles do not close up: the edge and the subdomain are named), a
 // subdomain pair with a negative label or the same label twice, sides given
 // for a surface without `complex`, and more than kMaxPolyhedralSubdomains
-// subdomains. It does not look for self-intersections, non-manifold edges or
-// inconsistent orientation: check_surface does (the CLI runs it first).
+// subdomains.
 std::unique_ptr<Domain> make_polyhedral_domain(PolyhedralInput input);
 
 inline constexpr int kMaxPolyhedralSubdomains = 65535;

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdio>
 #include <memory>
 
 #include "tessa/error.hpp"
@@ -50,6 +51,11 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a) {
   cmd.add_flag("--surface-only", a.surface_only,
                "mesh the surfaces only (no volume, no optimizer): the output holds triangles; "
                "open --input surfaces need it unless they lie inside a --bounding surface")
+      ->group(group);
+  cmd.add_flag("--repair", a.repair,
+               "merge coincident vertices, drop degenerate and duplicate triangles and orient "
+               "consistently before meshing, saying what changed (never through a "
+               "self-intersection)")
       ->group(group);
   cmd.add_flag("--robust", a.robust,
                "for open, self-intersecting or non-manifold --input surfaces: the solid is where "
@@ -103,9 +109,15 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
     PolyhedralSurface s;
     s.surface = read_surface(path);
     s.name = path;
+    if (a.repair) {
+      const SurfaceRepair r = repair_surface(s.surface);
+      if (r.changed() || r.unorientable_components)
+        std::fprintf(stderr, "tessa: --repair: '%s': %s\n", path.c_str(), r.summary().c_str());
+    }
     d.surfaces.push_back(s.surface);
     return s;
   };
+  in.surface_only = a.surface_only;
   if (a.robust) {
     if (!a.bounding.empty() || !a.sides.empty())
       throw InputError("--robust takes the inside of the --input surfaces together: no " +
@@ -139,7 +151,16 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
     labels = 0;
     for (const auto& s : in.surfaces) labels = std::max({labels, s.sides.first, s.sides.second});
   }
-  d.domain = make_polyhedral_domain(std::move(in));
+  try {
+    d.domain = make_polyhedral_domain(std::move(in));
+  } catch (const InputError& e) {
+    // The library's advice in the command's words.
+    std::string text = e.what();
+    const std::string library = "; repair would ";
+    if (const size_t at = text.find(library); at != std::string::npos)
+      text.replace(at, library.size(), "; --repair would ");
+    throw InputError(text);
+  }
   if (!hybrid) return d;
   std::vector<DomainPart> parts;
   parts.push_back({std::shared_ptr<const Domain>(std::move(d.domain)), 0});

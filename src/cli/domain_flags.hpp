@@ -28,7 +28,7 @@ struct DomainArgs {
   std::vector<std::string> inputs;           // triangle surfaces
   std::string bounding;                      // a bounding triangle surface
   std::vector<std::string> sides;            // "a,b" per input: a complex
-  bool surface_only = false, robust = false;
+  bool surface_only = false, robust = false, repair = false;
 };
 
 // Adds the domain flags, bound to `a`, to the command (group "Domain").

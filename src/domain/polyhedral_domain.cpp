@@ -33,7 +33,9 @@ uint64_t next_random(uint64_t& state) {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
 }
-double next_unit(uint64_t& state) { return double(next_random(state) >> 11) * 0x1.0p-53; }
+double next_unit(uint64_t& state) {
+  return double(next_random(state) >> 11) * 0x1.0p-53;
+}
 
 struct PointKey {
   uint64_t x, y, z;
@@ -95,8 +97,8 @@ std::vector<OddEdge> odd_edges(const std::vector<std::array<uint32_t, 3>>& trian
     while (j < entries.size() && entries[j].group == entries[i].group &&
            entries[j].a == entries[i].a && entries[j].b == entries[i].b)
       ++j;
-    if ((j - i) % 2 == 1) odd.push_back({entries[i].group, entries[i].triangle, entries[i].a,
-                                         entries[i].b});
+    if ((j - i) % 2 == 1)
+      odd.push_back({entries[i].group, entries[i].triangle, entries[i].a, entries[i].b});
     i = j;
   }
   return odd;
@@ -133,8 +135,9 @@ PolyhedralDomain::PolyhedralDomain(PolyhedralInput input) : complex_(input.compl
                        " triangle subdomain pairs for " +
                        std::to_string(s.surface.triangles.size()) + " triangles");
     if (!complex_ && (s.sides != std::pair<int, int>{0, 0} || !s.triangle_sides.empty()))
-      throw InputError(names_[k] +
-                       " has subdomain pairs, which only a complex takes (PolyhedralInput::complex)");
+      throw InputError(
+          names_[k] +
+          " has subdomain pairs, which only a complex takes (PolyhedralInput::complex)");
     for (size_t t = 0; t < s.surface.triangles.size(); ++t) {
       for (uint32_t v : s.surface.triangles[t])
         if (v >= s.surface.points.size())
@@ -145,11 +148,21 @@ PolyhedralDomain::PolyhedralDomain(PolyhedralInput input) : complex_(input.compl
       if (!is_finite(s.surface.points[i]))
         throw InputError(names_[k] + ": point " + std::to_string(i) + " is not finite");
   }
+  if (input.repair) {
+    for (size_t k = 0; k < all.size(); ++k) {
+      if (!all[k].triangle_sides.empty())
+        throw InputError(names_[k] +
+                         ": repair would drop triangles, and their per-triangle subdomain pairs "
+                         "with them: repair the surface before pairing its triangles");
+      repair_surface(all[k].surface);
+    }
+  }
+  if (input.check) check_surfaces(all, input.surface_only);
   merge(all);
   std::vector<int> source_patch;
   source_patch.reserve(triangles_.size());
-  for (const auto& s : all) source_patch.insert(source_patch.end(), s.surface.patch.begin(),
-                                                s.surface.patch.end());
+  for (const auto& s : all)
+    source_patch.insert(source_patch.end(), s.surface.patch.begin(), s.surface.patch.end());
   tree_ = std::make_unique<geometry::TriangleTree>(points_, triangles_);
   // Connected components through shared points, within each surface.
   {
@@ -180,6 +193,46 @@ PolyhedralDomain::PolyhedralDomain(PolyhedralInput input) : complex_(input.compl
   number_patches(source_patch);
 }
 
+void PolyhedralDomain::check_surfaces(const std::vector<PolyhedralSurface>& all,
+                                      bool surface_only) const {
+  for (size_t k = 0; k < all.size(); ++k) {
+    // Open surfaces are internal patches inside a bounding surface, pieces of
+    // a complex, or what a surface-only run remeshes.
+    const bool need_closed = (k == 0 && bounded_) || (!bounded_ && !complex_ && !surface_only);
+    check_surface(all[k].surface,
+                  all[k].name.empty() ? "surface " + std::to_string(k + 1) : all[k].name,
+                  need_closed);
+  }
+  if (all.size() < 2) return;
+  // No two surfaces may cross: the self-intersections of their union that
+  // pair triangles of two surfaces (points with equal coordinates count as
+  // shared, so conforming surfaces that share edges pass).
+  TriangleSurface joined;
+  std::vector<std::pair<int, uint32_t>> origin;  // union triangle -> (surface, triangle)
+  for (size_t k = 0; k < all.size(); ++k) {
+    const auto& s = all[k].surface;
+    const uint32_t base = uint32_t(joined.points.size());
+    joined.points.insert(joined.points.end(), s.points.begin(), s.points.end());
+    for (size_t t = 0; t < s.triangles.size(); ++t) {
+      const auto& f = s.triangles[t];
+      joined.triangles.push_back({f[0] + base, f[1] + base, f[2] + base});
+      origin.push_back({int(k), uint32_t(t)});
+    }
+  }
+  joined.patch.assign(joined.triangles.size(), 1);
+  const SurfaceDiagnosis d = diagnose_surface(joined);
+  if (d.self_intersections.count == 0) return;
+  // Each surface passed on its own: every pair found joins two surfaces.
+  const size_t crossing = d.self_intersections.count;
+  const SurfaceIdPair* first = &d.self_intersections.first.front();
+  const auto [a, ta] = origin[first->first];
+  const auto [b, tb] = origin[first->second];
+  throw InputError(names_[a] + " and " + names_[b] + " cross: " + std::to_string(crossing) +
+                   (crossing == 1 ? " pair" : " pairs") + " of triangles meet (first: triangle " +
+                   std::to_string(ta) + " of " + names_[a] + " and triangle " + std::to_string(tb) +
+                   " of " + names_[b] + ")");
+}
+
 void PolyhedralDomain::merge(const std::vector<PolyhedralSurface>& surfaces) {
   std::unordered_map<PointKey, uint32_t, PointKeyHash> index;
   bool first = true;
@@ -192,9 +245,8 @@ void PolyhedralDomain::merge(const std::vector<PolyhedralSurface>& surfaces) {
         uint32_t& m = map[f[i]];
         if (m == UINT32_MAX) {
           const Vec3& p = s.points[f[i]];
-          const auto [it, fresh] =
-              index.emplace(PointKey{bits_of(p.x), bits_of(p.y), bits_of(p.z)},
-                            uint32_t(points_.size()));
+          const auto [it, fresh] = index.emplace(PointKey{bits_of(p.x), bits_of(p.y), bits_of(p.z)},
+                                                 uint32_t(points_.size()));
           if (fresh) {
             if (points_.size() >= UINT32_MAX - 1)
               throw LimitError("a polyhedral domain holds at most 2^32 - 2 points");
@@ -224,16 +276,14 @@ void PolyhedralDomain::merge(const std::vector<PolyhedralSurface>& surfaces) {
 }
 
 int PolyhedralDomain::label_of_solids(const std::vector<int>& containing) const {
-  if (bounded_ && std::find(containing.begin(), containing.end(), 0) == containing.end())
-    return 0;
+  if (bounded_ && std::find(containing.begin(), containing.end(), 0) == containing.end()) return 0;
   int best = -1;
   for (int s : containing)
     if (best < 0 || depth_[s] > depth_[best] || (depth_[s] == depth_[best] && s < best)) best = s;
   return best + 1;
 }
 
-void PolyhedralDomain::label_solids(const std::vector<PolyhedralSurface>& surfaces,
-                                    bool bounded) {
+void PolyhedralDomain::label_solids(const std::vector<PolyhedralSurface>& surfaces, bool bounded) {
   const int n = int(surfaces.size());
   if (n > kMaxPolyhedralSubdomains)
     throw InputError("a polyhedral domain takes at most " +
@@ -254,11 +304,10 @@ void PolyhedralDomain::label_solids(const std::vector<PolyhedralSurface>& surfac
   }
   if (bounded && !closed_[0]) {
     const OddEdge& e = *first_odd[0];
-    throw InputError(names_[0] + ", the bounding surface, is not closed: " +
-                     std::to_string(odd_count[0]) +
-                     " edges are met by an odd number of its triangles (first: edge " +
-                     util::format_point(points_[e.a]) + " - " + util::format_point(points_[e.b]) +
-                     ")");
+    throw InputError(
+        names_[0] + ", the bounding surface, is not closed: " + std::to_string(odd_count[0]) +
+        " edges are met by an odd number of its triangles (first: edge " +
+        util::format_point(points_[e.a]) + " - " + util::format_point(points_[e.b]) + ")");
   }
   // Nesting: a solid's depth is the number of other solids that contain its
   // first triangle's centroid.
@@ -403,8 +452,8 @@ int PolyhedralDomain::subdomain(const Vec3& p) const {
   if (odd.size() > 1) {
     std::sort(odd.begin(), odd.end());
     throw DomainError("the complex's subdomain pairs disagree at " + util::format_point(p) +
-                      ": subdomains " + std::to_string(odd[0]) + " and " +
-                      std::to_string(odd[1]) + " both contain it");
+                      ": subdomains " + std::to_string(odd[0]) + " and " + std::to_string(odd[1]) +
+                      " both contain it");
   }
   return odd.front();
 }
@@ -499,8 +548,8 @@ std::vector<SurfacePoint> PolyhedralDomain::initial_points(int n, uint64_t seed)
       const auto& f = triangles_[t];
       // Uniform on the triangle: (1 - sqrt r1, sqrt r1 (1 - r2), sqrt r1 r2).
       const double r1 = std::sqrt(next_unit(state)), r2 = next_unit(state);
-      const Vec3 p = (1 - r1) * points_[f[0]] + (r1 * (1 - r2)) * points_[f[1]] +
-                     (r1 * r2) * points_[f[2]];
+      const Vec3 p =
+          (1 - r1) * points_[f[0]] + (r1 * (1 - r2)) * points_[f[1]] + (r1 * r2) * points_[f[2]];
       out.push_back({p, patch_[t]});
     }
     begin = end;

@@ -60,6 +60,9 @@ class PolyhedralDomain final : public Domain {
   static constexpr int kPointsPerComponent = 6;
 
  private:
+  // check_surface on each (the closed ones where the input needs them), and
+  // no two crossing (PolyhedralInput::check).
+  void check_surfaces(const std::vector<PolyhedralSurface>& all, bool surface_only) const;
   void merge(const std::vector<PolyhedralSurface>& surfaces);
   void label_solids(const std::vector<PolyhedralSurface>& surfaces, bool bounded);
   void label_complex(const std::vector<PolyhedralSurface>& surfaces);

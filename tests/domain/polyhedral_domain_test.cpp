@@ -43,13 +43,14 @@ std::map<int, double> volumes(const Mesh& m) {
     const auto& q = m.tetrahedra[t];
     const Vec3 a = m.vertices[q[0]];
     v[m.tetrahedron_subdomain[t]] +=
-        std::abs(dot(m.vertices[q[1]] - a, cross(m.vertices[q[2]] - a, m.vertices[q[3]] - a))) /
-        6;
+        std::abs(dot(m.vertices[q[1]] - a, cross(m.vertices[q[2]] - a, m.vertices[q[3]] - a))) / 6;
   }
   return v;
 }
 
-double ball(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+double ball(double r) {
+  return 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 
 // A square [-h, h]^2 at height z, n x n squares cut into triangles: an open
 // surface.
@@ -111,7 +112,8 @@ TEST(PolyhedralDomain, HitFromAFarEndIsAccurate) {
 
 TEST(PolyhedralDomain, OrientationDoesNotMatterAndSamePointsMerge) {
   TriangleSurface s = icosphere(2);
-  for (size_t t = 0; t < s.triangles.size(); t += 3) std::swap(s.triangles[t][1], s.triangles[t][2]);
+  for (size_t t = 0; t < s.triangles.size(); t += 3)
+    std::swap(s.triangles[t][1], s.triangles[t][2]);
   // Every triangle with its own copies of its corners: merged by coordinates.
   TriangleSurface soup;
   for (const auto& t : s.triangles) {
@@ -122,6 +124,15 @@ TEST(PolyhedralDomain, OrientationDoesNotMatterAndSamePointsMerge) {
   soup.patch.assign(soup.triangles.size(), 1);
   PolyhedralInput in;
   in.surfaces.push_back(named(soup, "soup"));
+  // Strict by default: the flipped triangles and the coincident points are
+  // faults, which repair fixes.
+  const std::string e = input_error(in);
+  EXPECT_EQ(e.substr(0, 31), "'soup': not closed: 960 boundar") << e;
+  EXPECT_NE(e.find("repair would merge coincident vertices"), std::string::npos) << e;
+  in.repair = true;
+  EXPECT_EQ(input_error(in), "(no error)");
+  in.repair = false;
+  in.check = false;
   const PolyhedralDomain d(in);
   EXPECT_EQ(d.points().size(), s.points.size());
   EXPECT_EQ(d.subdomain({0.1, 0.2, 0.3}), 1);
@@ -135,8 +146,8 @@ TEST(PolyhedralDomain, BoundingSurfaceWithOpenAndClosedInnerSurfaces) {
   in.surfaces.push_back(named(icosphere(2, 0.3, {0, 0, -0.5}), "ball"));
   const PolyhedralDomain d(in);
   EXPECT_EQ(d.subdomain({0, 0, 0.5}), 1);
-  EXPECT_EQ(d.subdomain({0, 0, 0}), 1);    // the sheet separates nothing
-  EXPECT_EQ(d.subdomain({0, 0, -0.5}), 3); // inside the ball: surfaces[1] is 3
+  EXPECT_EQ(d.subdomain({0, 0, 0}), 1);     // the sheet separates nothing
+  EXPECT_EQ(d.subdomain({0, 0, -0.5}), 3);  // inside the ball: surfaces[1] is 3
   EXPECT_EQ(d.subdomain({2, 0, 0}), 0);
   ASSERT_EQ(d.patch_count(), 3);
   EXPECT_EQ(d.patch_sides(1), std::make_pair(0, 1));
@@ -157,8 +168,8 @@ PolyhedralInput two_cubes() {
     TriangleSurface out;
     out.points = s.points;
     for (const auto& t : s.triangles) {
-      const bool on_shared = s.points[t[0]].x == 0 && s.points[t[1]].x == 0 &&
-                             s.points[t[2]].x == 0;
+      const bool on_shared =
+          s.points[t[0]].x == 0 && s.points[t[1]].x == 0 && s.points[t[2]].x == 0;
       if (on_shared == shared) out.triangles.push_back(t);
     }
     out.patch.assign(out.triangles.size(), 1);
@@ -197,6 +208,10 @@ TEST(PolyhedralDomain, NamesWhatIsWrong) {
   cut.patch.pop_back();
   open_bound.bounding.push_back(named(cut, "cut.off"));
   EXPECT_EQ(input_error(open_bound),
+            "'cut.off': not closed: 3 boundary edges (edge 1-5 of triangle 4, edge 1-7 of "
+            "triangle 10, edge 5-7 of triangle 2)");
+  open_bound.check = false;  // the domain's own test
+  EXPECT_EQ(input_error(open_bound),
             "'cut.off', the bounding surface, is not closed: 3 edges are met by an odd number "
             "of its triangles (first: edge (1, 0, 0) - (1, 0, 1))");
   PolyhedralInput no_triangles;
@@ -217,6 +232,17 @@ TEST(PolyhedralDomain, NamesWhatIsWrong) {
   PolyhedralInput same = two_cubes();
   same.surfaces[0].sides = {1, 1};
   EXPECT_EQ(input_error(same), "'left': subdomain pair (1, 1) must name two different subdomains");
+}
+
+TEST(PolyhedralDomain, SurfacesThatCrossAreRefused) {
+  PolyhedralInput in;
+  in.surfaces.push_back(named(icosphere(2, 1.0), "a.off"));
+  in.surfaces.push_back(named(icosphere(2, 1.0, {1.5, 0, 0}), "b.off"));
+  const std::string e = input_error(in);
+  EXPECT_EQ(e.substr(0, 25), "'a.off' and 'b.off' cross") << e;
+  EXPECT_NE(e.find("of triangles meet (first: triangle"), std::string::npos) << e;
+  in.surfaces[1] = named(icosphere(2, 1.0, {2.5, 0, 0}), "b.off");  // apart: fine
+  EXPECT_EQ(input_error(in), "(no error)");
 }
 
 TEST(PolyhedralDomain, InitialPointsLieOnEveryComponent) {
@@ -298,8 +324,8 @@ TEST(PolyhedralMesh, OpenSurfaceInsideABoundingBoxIsAnInternalPatch) {
     ++on_sheet;
     EXPECT_EQ(m.triangle_sides[t], (std::array<int, 2>{1, 1}));
     const auto& f = m.triangles[t];
-    area += 0.5 * norm(cross(m.vertices[f[1]] - m.vertices[f[0]],
-                             m.vertices[f[2]] - m.vertices[f[0]]));
+    area +=
+        0.5 * norm(cross(m.vertices[f[1]] - m.vertices[f[0]], m.vertices[f[2]] - m.vertices[f[0]]));
     for (uint32_t v : f) EXPECT_NEAR(m.vertices[v].z, 0.1, 1e-9);
   }
   EXPECT_GT(on_sheet, 8u);
@@ -321,6 +347,8 @@ TEST(PolyhedralMesh, SurfaceOnlyRemeshesAnOpenSurface) {
   half.patch.assign(half.triangles.size(), 1);
   PolyhedralInput in;
   in.surfaces.push_back(named(half, "dome"));
+  EXPECT_EQ(input_error(in).substr(0, 33), "'dome': not closed: 96 boundary e");
+  in.surface_only = true;
   const auto d = make_polyhedral_domain(in);
   EXPECT_EQ(d->patch_sides(1), std::make_pair(0, 0));
   MeshOptions o;
