@@ -1,5 +1,5 @@
 # One runnable program per case of the manual; each also runs as a test.
-foreach(ex mesh_implicit_sphere mesh_implicit_sizing_field mesh_torus_sphere mesh_implicit_domains_sign_vectors)
+foreach(ex mesh_implicit_sphere mesh_implicit_sizing_field mesh_torus_sphere mesh_implicit_domains_sign_vectors mesh_hybrid_mesh_domain)
   add_executable(${ex} ${ex}.cpp)
   target_link_libraries(${ex} PRIVATE tessa::tessa)
   set_target_properties(${ex} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
@@ -16,5 +16,27 @@ foreach(ex mesh_optimization_example mesh_optimization_lloyd_example)
   set_target_properties(${ex} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
   if(TESSA_BUILD_TESTS)
     add_test(NAME example_${ex} COMMAND ${ex} ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
+endforeach()
+
+# The polyhedral examples read the manual's surfaces from Debian's libcgal-demo
+# data, extracted by scripts/cgal-data.sh into TESSA_DATA_DIR (run-tests.sh
+# does both; a missing file makes the example fail, naming it).
+set(TESSA_DATA_DIR "${PROJECT_BINARY_DIR}/cgal-data" CACHE PATH
+    "CGAL demo data (scripts/cgal-data.sh DIR) for the polyhedral examples")
+set(meshes ${TESSA_DATA_DIR}/meshes)
+set(polyhedral_examples
+  "mesh_polyhedral_domain\;${meshes}/elephant.off\;${CMAKE_CURRENT_BINARY_DIR}"
+  "mesh_polyhedral_domain_with_surfaces\;${meshes}/horizons.off\;${meshes}/horizons-domain.off\;${CMAKE_CURRENT_BINARY_DIR}/horizons.mesh"
+  "remesh_polyhedral_surface\;${meshes}/lion-head.off\;${CMAKE_CURRENT_BINARY_DIR}/lion-head.off"
+  "mesh_polyhedral_complex\;${meshes}\;${CMAKE_CURRENT_BINARY_DIR}/complex.mesh")
+foreach(entry ${polyhedral_examples})
+  set(args ${entry})
+  list(POP_FRONT args ex)
+  add_executable(${ex} ${ex}.cpp)
+  target_link_libraries(${ex} PRIVATE tessa::tessa)
+  set_target_properties(${ex} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+  if(TESSA_BUILD_TESTS)
+    add_test(NAME example_${ex} COMMAND ${ex} ${args})
   endif()
 endforeach()
