@@ -42,3 +42,11 @@ cgal_bench(bench_cgal_mesh_implicit)
 # bench_optimize.hpp; run_mesh_optimize.sh runs both.
 tessa_bench(bench_mesh_optimize)
 cgal_bench(bench_cgal_mesh_optimize)
+
+# Polyhedral-domain meshing (the manual's "Polyhedral Domains" section): Tessa's
+# make_polyhedral_domain and CGAL's Polyhedral_mesh_domain_3 on the same OFF
+# surface (CGAL's demo data, scripts/cgal-data.sh) and criteria, refinement
+# and default optimization timed apart (bench_polyhedral.hpp);
+# run_mesh_polyhedral.sh runs both.
+tessa_bench(bench_mesh_polyhedral)
+cgal_bench(bench_cgal_mesh_polyhedral)

@@ -1,7 +1,8 @@
 // CGAL Mesh_3 types and helpers shared by the CGAL meshing benchmarks
-// (bench_cgal_mesh_implicit, bench_cgal_mesh_optimize): the implicit-domain
-// triangulation and complex on one thread, the count of the complex's
-// vertices, its medit output and its dihedral angles (measured with
+// (bench_cgal_mesh_implicit, bench_cgal_mesh_optimize,
+// bench_cgal_mesh_polyhedral): the implicit-domain triangulation and complex
+// on one thread, and for any complex (the polyhedral one too) the count of
+// its vertices, its medit output and its dihedral angles (measured with
 // bench_implicit.hpp's code, not CGAL's). CGAL (GPL) only: never included by
 // a program that links Tessa.
 #pragma once
@@ -31,7 +32,8 @@ using Criteria = CGAL::Mesh_criteria_3<Tr>;
 
 // Distinct vertices of the facets and cells in the complex (the triangulation
 // may also hold vertices that no element of the mesh uses).
-inline uint64_t count_complex_vertices(const C3t3& c3t3) {
+template <class Complex>
+uint64_t count_complex_vertices(const Complex& c3t3) {
   std::unordered_set<const void*> seen;
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
     for (int i = 0; i < 4; ++i) seen.insert(&*c->vertex(i));
@@ -43,7 +45,8 @@ inline uint64_t count_complex_vertices(const C3t3& c3t3) {
 // Writes the complex as medit; false when the file cannot be written.
 // rebind = false, show_patches = true: each boundary facet once, labelled by
 // its surface patch (the default writes it twice, once per side).
-inline bool write_medit(const std::string& path, const C3t3& c3t3) {
+template <class Complex>
+bool write_medit(const std::string& path, const Complex& c3t3) {
   std::ofstream out(path);
   CGAL::IO::output_to_medit(out, c3t3, false, true);
   out.close();
@@ -52,14 +55,15 @@ inline bool write_medit(const std::string& path, const C3t3& c3t3) {
 
 // The dihedral angles of the cells in the complex, from their corners'
 // (unweighted) positions.
-inline DihedralStats complex_dihedral_stats(const C3t3& c3t3) {
-  const Tr& tr = c3t3.triangulation();
+template <class Complex>
+DihedralStats complex_dihedral_stats(const Complex& c3t3) {
+  const auto& tr = c3t3.triangulation();
   const auto point = tr.geom_traits().construct_point_3_object();
   DihedralStats stats;
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
     std::array<Coords, 4> p;
     for (int i = 0; i < 4; ++i) {
-      const Point q = point(tr.point(c, i));
+      const auto q = point(tr.point(c, i));
       p[i] = {q.x(), q.y(), q.z()};
     }
     stats.add(p);

@@ -6,7 +6,10 @@
 Runs TOOL (meshcheck.py) on MESH with the arguments given and prints
 "meshcheck LABEL valid=... closed_manifold=... dihedral min=... max=...
 share_below_10=... radius_edge_max=... vertices=... tetrahedra=..." (and
-sphere_max_abs_error with --sphere). Exit status: meshcheck's (0 when the mesh
+sphere_max_abs_error with --sphere; with --surface, hausdorff_rel, the
+two-sided Hausdorff distance to the reference surface, the larger of the two
+one-sided ones that follow it, and mean_distance_rel, all relative to the
+reference's bounding-box diagonal). Exit status: meshcheck's (0 when the mesh
 is valid, 1 when it is not, 2 when it cannot be read).
 """
 import json
@@ -35,6 +38,10 @@ def main():
                 r["radius_edge_max"], r["vertices"], r["tetrahedra"]))
     if "sphere_max_abs_error" in r:
         line += " sphere_max_abs_error=%.2e" % r["sphere_max_abs_error"]
+    if "hausdorff_mesh_to_ref_rel" in r:
+        a, b = r["hausdorff_mesh_to_ref_rel"], r["hausdorff_ref_to_mesh_rel"]
+        line += (" hausdorff_rel=%.4e hausdorff_mesh_to_ref_rel=%.4e hausdorff_ref_to_mesh_rel=%.4e "
+                 "mean_distance_rel=%.4e" % (max(a, b), a, b, r["mean_distance_rel"]))
     print(line)
     return run.returncode
 
