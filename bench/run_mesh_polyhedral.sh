@@ -21,8 +21,9 @@
 #                of about 20): about 150k vertices, 10 s of refinement for
 #                CGAL (and up to as much again for each of its optimizers).
 #   elephant_1m  refined_elephant.off (89k triangles), facet size = cell size
-#                0.0035, facet distance 0.000175: about 1M vertices, minutes
-#                for CGAL (run once by default: BENCH_REPEAT_LARGE).
+#                0.0032, facet distance 0.00016: about 1M vertices (0.0035
+#                gave 790k for both libraries), minutes for CGAL (run once by
+#                default: BENCH_REPEAT_LARGE).
 # The sizes of the last two were chosen by CGAL's vertex counts: the
 # vertices grow as size^-3 once the cell size binds.
 #
@@ -42,6 +43,8 @@
 #   BENCH_TESSA_ARGS    passed to bench_mesh_polyhedral only
 #   BENCH_CGAL_ARGS     passed to bench_cgal_mesh_polyhedral only
 #                       (e.g. "--no-optimize" for both: refinement only)
+#   BENCH_LOG           a file to append every run's key=value line to (and
+#                       the meshcheck lines), for figures the table leaves out
 #   BENCH_MESHCHECK=0   skip the meshcheck step (default 1: both final meshes
 #                       of each case are written in the first run, untimed,
 #                       and BENCH_MESHCHECK_TOOL, default
@@ -78,6 +81,7 @@ repeat_large=${BENCH_REPEAT_LARGE:-1}
 read -r -a tessa_extra <<<"${BENCH_TESSA_ARGS:-}"
 read -r -a cgal_extra <<<"${BENCH_CGAL_ARGS:-}"
 meshcheck=${BENCH_MESHCHECK:-1}
+log=${BENCH_LOG:-}
 check_tool=${BENCH_MESHCHECK_TOOL:-"$repo/../shared/tools/meshcheck.py"}
 python=/usr/bin/python3
 
@@ -112,7 +116,7 @@ for c in "${cases[@]}"; do
       criteria=(--facet-size 0.01 --facet-distance 0.0005 --cell-size 0.01) ;;
     elephant_1m)
       input=refined_elephant.off
-      criteria=(--facet-size 0.0035 --facet-distance 0.000175 --cell-size 0.0035)
+      criteria=(--facet-size 0.0032 --facet-distance 0.00016 --cell-size 0.0032)
       n=$repeat_large ;;
     *) echo "run_mesh_polyhedral.sh: unknown case '$c'" >&2; exit 2 ;;
   esac
@@ -135,6 +139,7 @@ for c in "${cases[@]}"; do
       # One thread: Tessa reads TESSA_NUM_THREADS; CGAL runs Sequential_tag.
       if line=$(TESSA_NUM_THREADS=1 "$bin" "${args[@]}" | grep '^lib='); then
         results+=("case=$c $line")
+        [[ -n "$log" ]] && printf 'case=%s %s\n' "$c" "$line" >>"$log"
       else
         echo "run_mesh_polyhedral.sh: $(basename "$bin") failed for case $c" >&2
         status=1
@@ -157,6 +162,7 @@ if ((${#checked[@]})); then
     line=$("$python" "$script_dir/meshcheck_summary.py" "$check_tool" "$c $lib" "$file" \
       --surface "$input") || status=1
     checks+=("$line")
+    [[ -n "$log" ]] && printf '%s\n' "$line" >>"$log"
   done
 fi
 
@@ -207,7 +213,7 @@ fi
                fmt("%.3f", med(c, l, "refine_seconds")), fmt("%.0f", med(c, l, "vertices_per_second")),
                fmt("%.3f", med(c, l, "optimize_seconds")), fmt("%.1f", med(c, l, "bytes_per_vertex")),
                fmt("%.2f", med(c, l, "min_dihedral")), fmt("%.2f", med(c, l, "max_dihedral")),
-               fmt("%.5f", med(c, l, "share_below_10")), fmt("%.3e", hd[c, l]), runs[c, l], chk
+               fmt("%.6f", med(c, l, "share_below_10")), fmt("%.3e", hd[c, l]), runs[c, l], chk
       }
       if (!(have[c, "tessa"] && have[c, "cgal"])) continue
       speed = pmed(c, "speed"); optr = pmed(c, "optimize")
