@@ -4,9 +4,13 @@
 #include "domain_flags.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <memory>
 
 #include "tessa/error.hpp"
+#include "tessa/polyhedral.hpp"
 #include "tessa/shapes.hpp"
+#include "tessa/surface.hpp"
 
 namespace tessa::cli {
 
@@ -31,9 +35,132 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a) {
                  "surface intersection accuracy, relative to the bounding radius")
       ->capture_default_str()
       ->group(group);
+  cmd.add_option("--input", a.inputs,
+                 "triangle surface (.off, .stl, .obj, .ply); closed ones bound solids "
+                 "numbered 1, 2, ... in order, the innermost winning where they nest; repeatable")
+      ->group(group);
+  cmd.add_option("--bounding", a.bounding,
+                 "closed triangle surface bounding the domain (subdomain 1); the --input "
+                 "surfaces inside it are numbered from 2, open ones are internal patches")
+      ->group(group);
+  cmd.add_option("--sides", a.sides,
+                 "subdomain pair FRONT,BACK of each --input (in order), front being where its "
+                 "normals point: the inputs form a complex; repeatable")
+      ->group(group);
+  cmd.add_flag("--surface-only", a.surface_only,
+               "mesh the surfaces only (no volume, no optimizer): the output holds triangles; "
+               "open --input surfaces need it unless they lie inside a --bounding surface")
+      ->group(group);
+  cmd.add_flag("--robust", a.robust,
+               "for open, self-intersecting or non-manifold --input surfaces: the solid is where "
+               "their generalized winding number exceeds 1/2, meshed as an implicit surface")
+      ->group(group);
 }
 
+namespace {
+
+// "a,b" -> {a, b}, both integers >= 0.
+std::pair<int, int> parse_sides(const std::string& text) {
+  const size_t comma = text.find(',');
+  auto number = [&](const std::string& part) {
+    size_t used = 0;
+    int v = -1;
+    try {
+      v = std::stoi(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size() || v < 0)
+      throw InputError("--sides takes two subdomain numbers >= 0 as FRONT,BACK, not '" + text +
+                       "'");
+    return v;
+  };
+  if (comma == std::string::npos)
+    throw InputError("--sides takes two subdomain numbers >= 0 as FRONT,BACK, not '" + text + "'");
+  return {number(text.substr(0, comma)), number(text.substr(comma + 1))};
+}
+
+BuiltDomain build_implicit(const DomainArgs& a);
+
+// The surfaces' domain; with --shape or --function too, the hybrid of the
+// surfaces (first) and the functions, whose subdomains are numbered after
+// the surfaces'.
+BuiltDomain build_polyhedral(const DomainArgs& a) {
+  if (!a.sides.empty() && a.sides.size() != a.inputs.size())
+    throw InputError(
+        "--sides gives the subdomain pair of each --input: " + std::to_string(a.sides.size()) +
+        " pairs for " + std::to_string(a.inputs.size()) + " inputs");
+  if (!a.sides.empty() && !a.bounding.empty())
+    throw InputError("--sides makes the inputs a complex, which takes no --bounding surface");
+  const bool hybrid = !a.shape.empty() || !a.functions.empty();
+  if (!hybrid && !a.sign_vectors.empty()) throw InputError("--sign-vector needs --function");
+  if (!hybrid && (!a.center.empty() || (a.radius_flag && a.radius_flag->count() > 0)))
+    throw InputError("--bounding-radius and --center bound functions; a surface bounds itself");
+  BuiltDomain d;
+  PolyhedralInput in;
+  in.complex = !a.sides.empty();
+  auto load = [&](const std::string& path) {
+    PolyhedralSurface s;
+    s.surface = read_surface(path);
+    s.name = path;
+    d.surfaces.push_back(s.surface);
+    return s;
+  };
+  if (a.robust) {
+    if (!a.bounding.empty() || !a.sides.empty())
+      throw InputError("--robust takes the inside of the --input surfaces together: no " +
+                       std::string(a.bounding.empty() ? "--sides" : "--bounding"));
+    // One soup: the winding number of every input's triangles together.
+    TriangleSurface soup;
+    for (const auto& path : a.inputs) {
+      const TriangleSurface s = load(path).surface;
+      const uint32_t base = uint32_t(soup.points.size());
+      soup.points.insert(soup.points.end(), s.points.begin(), s.points.end());
+      for (const auto& t : s.triangles)
+        soup.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+      soup.patch.insert(soup.patch.end(), s.patch.begin(), s.patch.end());
+    }
+    d.domain = make_robust_surface_domain(soup, a.relative_error);
+    if (!hybrid) return d;
+    std::vector<DomainPart> parts;
+    parts.push_back({std::shared_ptr<const Domain>(std::move(d.domain)), 0});
+    parts.push_back({std::shared_ptr<const Domain>(build_implicit(a).domain), 1});
+    d.domain = make_hybrid_domain(std::move(parts), a.relative_error);
+    d.surfaces.clear();
+    return d;
+  }
+  if (!a.bounding.empty()) in.bounding.push_back(load(a.bounding));
+  for (size_t i = 0; i < a.inputs.size(); ++i) {
+    in.surfaces.push_back(load(a.inputs[i]));
+    if (in.complex) in.surfaces.back().sides = parse_sides(a.sides[i]);
+  }
+  int labels = int(in.bounding.size() + in.surfaces.size());
+  if (in.complex) {
+    labels = 0;
+    for (const auto& s : in.surfaces) labels = std::max({labels, s.sides.first, s.sides.second});
+  }
+  d.domain = make_polyhedral_domain(std::move(in));
+  if (!hybrid) return d;
+  std::vector<DomainPart> parts;
+  parts.push_back({std::shared_ptr<const Domain>(std::move(d.domain)), 0});
+  parts.push_back({std::shared_ptr<const Domain>(build_implicit(a).domain), labels});
+  d.domain = make_hybrid_domain(std::move(parts), a.relative_error);
+  d.surfaces.clear();
+  return d;
+}
+
+}  // namespace
+
 BuiltDomain build_domain(const DomainArgs& a) {
+  if (!a.inputs.empty() || !a.bounding.empty()) return build_polyhedral(a);
+  if (!a.sides.empty()) throw InputError("--sides needs --input surfaces");
+  if (a.robust) throw InputError("--robust needs --input surfaces");
+  return build_implicit(a);
+}
+
+namespace {
+
+BuiltDomain build_implicit(const DomainArgs& a) {
   std::vector<ImplicitFunction> fs;
   std::vector<std::string> signs = a.sign_vectors;
   BoundingSphere sphere{{0, 0, 0}, 2.0};
@@ -57,8 +184,9 @@ BuiltDomain build_domain(const DomainArgs& a) {
   d.domain = fs.size() == 1 && signs.empty()
                  ? make_implicit_domain(fs[0], sphere, a.relative_error)
                  : make_multi_domain(fs, sphere, signs, a.relative_error);
-  d.sphere = sphere;
   return d;
 }
+
+}  // namespace
 
 }  // namespace tessa::cli
