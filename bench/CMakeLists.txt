@@ -11,8 +11,9 @@ endfunction()
 # CGAL's headers are not ours to keep warning-free, hence -Wno-error for these
 # targets alone.
 find_package(CGAL QUIET)
+option(TESSA_CGAL_BENCH "Build the CGAL peers of the benchmarks when CGAL is found" ON)
 function(cgal_bench name)
-  if(CGAL_FOUND)
+  if(CGAL_FOUND AND TESSA_CGAL_BENCH)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE CGAL::CGAL)
     target_compile_options(${name} PRIVATE -Wno-error)

@@ -26,6 +26,7 @@ files=(
   meshes/patch-01.off meshes/patch-13.off meshes/patch-20.off
   meshes/patch-21.off meshes/patch-23.off meshes/patch-30.off
   meshes/horizons.off meshes/horizons-domain.off
+  meshes/lion-head.off         # the manual's surface remeshing example
   images/liver.inr.gz images/skull_2.9.inr
 )
 

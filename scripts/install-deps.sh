@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # Installs what Tessa needs to build and test, from Debian 12's packages only.
-# Usage: bash scripts/install-deps.sh [--bench]   (--bench adds CGAL and its demo data for bench/)
+# Usage: bash scripts/install-deps.sh [--bench]   (--bench adds what the CGAL benchmarks need)
 set -euo pipefail
 pkgs=(cmake g++ make libgtest-dev libgmp-dev clang-format libmuparser-dev python3-meshio python3-numpy libcli11-dev)
 # The readers' fuzz targets (scripts/run-fuzz.sh): clang, and the runtimes of
 # -fsanitize=fuzzer,address,undefined (only recommended by clang, so named).
 pkgs+=(clang libclang-rt-14-dev)
+# The manual's surfaces for the polyhedral examples' tests (and the
+# benchmarks): libcgal-demo's data archive, which scripts/cgal-data.sh unpacks
+# (the package pulls libcgal-dev in; run-tests.sh builds no CGAL program).
+pkgs+=(libcgal-demo)
+# meshcheck.py --surface (the CLI tests' and the benchmarks' distance to the input).
+pkgs+=(python3-scipy)
 if [[ "${1:-}" == "--bench" ]]; then
-  # libcgal-demo ships the data the polyhedral and image benchmarks mesh
-  # (scripts/cgal-data.sh extracts it).
-  pkgs+=(libcgal-dev libcgal-demo valgrind)
-  # meshcheck.py --surface (the polyhedral benchmark's Hausdorff distance).
-  pkgs+=(python3-scipy)
+  pkgs+=(libcgal-dev valgrind)
 fi
 missing=()
 for p in "${pkgs[@]}"; do
