@@ -191,6 +191,156 @@ PolyhedralDomain::PolyhedralDomain(PolyhedralInput input) : complex_(input.compl
   else
     label_solids(all, bounded_);
   number_patches(source_patch);
+  build_grid();
+}
+
+namespace {
+
+// Does the closed triangle (a, b, c) come within `margin` of the box
+// [lo, hi]? The separating axis test (Akenine-Moeller 2001: the box's three
+// axes, the triangle's normal, the nine edge cross products) on the box
+// enlarged by the margin. In double: the margin is far larger than the
+// rounding of these few products, so no triangle that touches the box is
+// missed (others near it may be counted, which only costs a query).
+bool triangle_near_box(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& lo, const Vec3& hi,
+                       double margin) {
+  const Vec3 centre = 0.5 * (lo + hi);
+  const Vec3 half = 0.5 * (hi - lo) + Vec3{margin, margin, margin};
+  const Vec3 v[3] = {a - centre, b - centre, c - centre};
+  for (int i = 0; i < 3; ++i) {
+    const double mn = std::min({v[0][i], v[1][i], v[2][i]});
+    const double mx = std::max({v[0][i], v[1][i], v[2][i]});
+    if (mn > half[i] || mx < -half[i]) return false;
+  }
+  const Vec3 e[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
+  auto separated = [&](const Vec3& axis) {
+    const double p0 = dot(v[0], axis), p1 = dot(v[1], axis), p2 = dot(v[2], axis);
+    const double r =
+        half.x * std::abs(axis.x) + half.y * std::abs(axis.y) + half.z * std::abs(axis.z);
+    const double slack = 1e-12 * (std::abs(p0) + std::abs(p1) + std::abs(p2) + r);
+    return std::min({p0, p1, p2}) > r + slack || std::max({p0, p1, p2}) < -r - slack;
+  };
+  if (separated(cross(e[0], e[1]))) return false;
+  for (const Vec3& edge : e) {
+    for (int i = 0; i < 3; ++i) {
+      Vec3 unit{};
+      unit[i] = 1;
+      if (separated(cross(unit, edge))) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void PolyhedralDomain::build_grid() {
+  // About 8 cells per triangle (between 32^3 and 2^21 cells): a triangle
+  // touches a few, and most of the volume is in cells that none touches.
+  const Vec3 side = clip_box_.max - clip_box_.min;
+  const double longest = std::max({side.x, side.y, side.z});
+  const double target =
+      std::clamp(8.0 * double(triangles_.size()), 32768.0, double(int64_t(1) << 21));
+  double volume = 1;
+  for (int i = 0; i < 3; ++i) volume *= std::max(side[i], longest / 64);
+  grid_h_ = std::cbrt(volume / target);
+  for (int i = 0; i < 3; ++i)
+    grid_n_[i] = std::max<int64_t>(1, int64_t(std::ceil(side[i] / grid_h_)));
+  grid_origin_ = clip_box_.min;
+  const size_t cells = size_t(grid_n_[0] * grid_n_[1] * grid_n_[2]);
+  // -2: touched by a triangle (the ray answers there); -1: not yet labelled.
+  cell_label_.assign(cells, -1);
+  const double margin = 1e-6 * grid_h_;
+  auto index = [&](int64_t x, int64_t y, int64_t z) {
+    return size_t((z * grid_n_[1] + y) * grid_n_[0] + x);
+  };
+  std::vector<std::pair<uint32_t, uint32_t>> near;  // (cell, triangle)
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    const auto& f = triangles_[t];
+    const Vec3 &a = points_[f[0]], &b = points_[f[1]], &c = points_[f[2]];
+    int64_t lo[3], hi[3];
+    for (int i = 0; i < 3; ++i) {
+      const double mn = std::min({a[i], b[i], c[i]}) - margin - grid_origin_[i];
+      const double mx = std::max({a[i], b[i], c[i]}) + margin - grid_origin_[i];
+      lo[i] = std::clamp<int64_t>(int64_t(std::floor(mn / grid_h_)), 0, grid_n_[i] - 1);
+      hi[i] = std::clamp<int64_t>(int64_t(std::floor(mx / grid_h_)), 0, grid_n_[i] - 1);
+    }
+    for (int64_t z = lo[2]; z <= hi[2]; ++z)
+      for (int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (int64_t x = lo[0]; x <= hi[0]; ++x) {
+          const size_t k = index(x, y, z);
+          const Vec3 cl = grid_origin_ + grid_h_ * Vec3{double(x), double(y), double(z)};
+          const Vec3 ch = cl + Vec3{grid_h_, grid_h_, grid_h_};
+          if (!triangle_near_box(a, b, c, cl, ch, margin)) continue;
+          cell_label_[k] = -2;
+          near.push_back({uint32_t(k), uint32_t(t)});
+        }
+  }
+  // The triangles near each cell, in id order (CSR).
+  std::sort(near.begin(), near.end());
+  cell_start_.assign(cells + 1, 0);
+  for (const auto& [k, t] : near) ++cell_start_[k + 1];
+  for (size_t k = 0; k < cells; ++k) cell_start_[k + 1] += cell_start_[k];
+  cell_triangles_.resize(near.size());
+  for (size_t i = 0; i < near.size(); ++i) cell_triangles_[i] = near[i].second;
+  // Every face-connected region of untouched cells has one label: a segment
+  // between two of its points meets no triangle. One ray per region.
+  std::vector<size_t> stack;
+  for (size_t start = 0; start < cells; ++start) {
+    if (cell_label_[start] != -1) continue;
+    const int64_t sx = int64_t(start % size_t(grid_n_[0]));
+    const int64_t sy = int64_t(start / size_t(grid_n_[0]) % size_t(grid_n_[1]));
+    const int64_t sz = int64_t(start / size_t(grid_n_[0] * grid_n_[1]));
+    const Vec3 centre =
+        grid_origin_ + grid_h_ * Vec3{double(sx) + 0.5, double(sy) + 0.5, double(sz) + 0.5};
+    const int label = ray_label(centre);
+    cell_label_[start] = label;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const size_t k = stack.back();
+      stack.pop_back();
+      const int64_t x = int64_t(k % size_t(grid_n_[0]));
+      const int64_t y = int64_t(k / size_t(grid_n_[0]) % size_t(grid_n_[1]));
+      const int64_t z = int64_t(k / size_t(grid_n_[0] * grid_n_[1]));
+      const int64_t next[6][3] = {{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z},
+                                  {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}};
+      for (const auto& q : next) {
+        if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= grid_n_[0] || q[1] >= grid_n_[1] ||
+            q[2] >= grid_n_[2])
+          continue;
+        const size_t m = index(q[0], q[1], q[2]);
+        if (cell_label_[m] != -1) continue;
+        cell_label_[m] = label;
+        stack.push_back(m);
+      }
+    }
+  }
+}
+
+bool PolyhedralDomain::near_triangles(const Vec3& a, const Vec3& b,
+                                      std::vector<uint32_t>& out) const {
+  out.clear();
+  int64_t lo[3], hi[3];
+  int64_t count = 1;
+  for (int i = 0; i < 3; ++i) {
+    const double u0 = (std::min(a[i], b[i]) - grid_origin_[i]) / grid_h_;
+    const double u1 = (std::max(a[i], b[i]) - grid_origin_[i]) / grid_h_;
+    if (!(u0 >= 0) || !(u1 < double(grid_n_[i]))) return false;  // leaves the grid
+    // The cells within a millionth of a cell of the segment's box: rounding
+    // of these divisions is far below it.
+    lo[i] = std::max<int64_t>(0, int64_t(std::floor(u0 - 1e-6)));
+    hi[i] = std::min<int64_t>(grid_n_[i] - 1, int64_t(std::floor(u1 + 1e-6)));
+    count *= hi[i] - lo[i] + 1;
+    if (count > kNearCells) return false;  // long: the tree is faster
+  }
+  for (int64_t z = lo[2]; z <= hi[2]; ++z)
+    for (int64_t y = lo[1]; y <= hi[1]; ++y)
+      for (int64_t x = lo[0]; x <= hi[0]; ++x) {
+        const size_t k = size_t((z * grid_n_[1] + y) * grid_n_[0] + x);
+        out.insert(out.end(), cell_triangles_.begin() + cell_start_[k],
+                   cell_triangles_.begin() + cell_start_[k + 1]);
+        if (out.size() > kNearTriangles) return false;
+      }
+  return true;
 }
 
 void PolyhedralDomain::check_surfaces(const std::vector<PolyhedralSurface>& all,
@@ -418,6 +568,25 @@ void PolyhedralDomain::number_patches(const std::vector<int>& source_patch) {
 int PolyhedralDomain::subdomain(const Vec3& p) const {
   if (!is_finite(p))
     throw DomainError("subdomain query at a non-finite point " + util::format_point(p));
+  // Outside the triangles' box every closed surface's parity is even.
+  for (int i = 0; i < 3; ++i)
+    if (p[i] < box_.min[i] || p[i] > box_.max[i]) return 0;
+  const int64_t c = cell_of(p);
+  if (c >= 0 && cell_label_[size_t(c)] >= 0) return cell_label_[size_t(c)];
+  return ray_label(p);
+}
+
+int64_t PolyhedralDomain::cell_of(const Vec3& p) const {
+  int64_t index = 0;
+  for (int i = 2; i >= 0; --i) {
+    const double u = (p[i] - grid_origin_[i]) / grid_h_;
+    if (!(u >= 0) || u >= double(grid_n_[i])) return -1;
+    index = index * grid_n_[i] + int64_t(u);
+  }
+  return index;
+}
+
+int PolyhedralDomain::ray_label(const Vec3& p) const {
   thread_local std::vector<uint32_t> crossed;
   tree_->x_crossings(p, crossed);
   if (!complex_) {
@@ -486,6 +655,13 @@ std::optional<SurfacePoint> PolyhedralDomain::intersect(const Vec3& a, const Vec
     tb1 = std::min(tb1, u1);
   }
   if (ta0 > ta1 || tb0 > tb1) return std::nullopt;
+  thread_local std::vector<uint32_t> candidates;
+  if (near_triangles(a, b, candidates)) {
+    if (candidates.empty()) return std::nullopt;
+    const auto hit = tree_->first_hit_among(a, b, candidates.data(), candidates.size());
+    if (!hit) return std::nullopt;
+    return SurfacePoint{hit->point, patch_[hit->triangle]};
+  }
   // First box point from a = a + ta0 (b - a) = b + tb1 (a - b); last = a + ta1 (b - a)
   // = b + tb0 (a - b).
   const Vec3 p = ta0 == 0 ? a : ta0 <= 0.5 ? a + ta0 * (b - a) : b + tb1 * (a - b);

@@ -56,6 +56,9 @@ class PolyhedralDomain final : public Domain {
   const std::vector<Vec3>& points() const { return points_; }
   const std::vector<std::array<uint32_t, 3>>& triangles() const { return triangles_; }
   int triangle_patch(size_t t) const { return patch_[t]; }
+  // What the grid shortcuts answer without it, for the tests.
+  int subdomain_by_ray(const Vec3& p) const { return ray_label(p); }
+  const geometry::TriangleTree& tree() const { return *tree_; }
 
   static constexpr int kPointsPerComponent = 6;
 
@@ -67,9 +70,24 @@ class PolyhedralDomain final : public Domain {
   void label_solids(const std::vector<PolyhedralSurface>& surfaces, bool bounded);
   void label_complex(const std::vector<PolyhedralSurface>& surfaces);
   void number_patches(const std::vector<int>& source_patch);
-  // The label of a point from the set of solids containing it (a bitmask
-  // over solid_of_surface_, as a sorted list of surface indices).
+  // The label of a point from the set of solids containing it (a list of
+  // surface indices).
   int label_of_solids(const std::vector<int>& containing) const;
+  // The subdomain by the perturbed ray's parities (what subdomain() answers
+  // where the grid cannot).
+  int ray_label(const Vec3& p) const;
+  // The grid over clip_box_: which cells a triangle comes near, and one label
+  // per face-connected region of the others.
+  void build_grid();
+  // The cell containing p, or -1 beyond the grid.
+  int64_t cell_of(const Vec3& p) const;
+  // The triangles near the cells around the segment's box (every triangle
+  // that meets the segment among them, some several times), and true; false
+  // when the segment leaves the grid or spans more than kNearCells cells or
+  // kNearTriangles candidates (the tree is faster then).
+  bool near_triangles(const Vec3& a, const Vec3& b, std::vector<uint32_t>& out) const;
+  static constexpr int64_t kNearCells = 27;
+  static constexpr size_t kNearTriangles = 96;
 
   std::vector<Vec3> points_;                        // merged by exact coordinates
   std::vector<std::array<uint32_t, 3>> triangles_;  // every surface's, in order
@@ -89,6 +107,15 @@ class PolyhedralDomain final : public Domain {
   int max_label_ = 0;
   Bbox box_{};
   Bbox clip_box_{};  // box_ with a margin of 1e-6 of its diagonal
+  // A uniform grid over clip_box_ (build_grid): per cell, -2 when a triangle
+  // comes within a millionth of a cell of it, else the label of its points.
+  // Most label points and dual segments of a mesh are in such cells, where
+  // subdomain() is a lookup and intersect() needs no tree walk.
+  Vec3 grid_origin_{};
+  double grid_h_ = 1;
+  int64_t grid_n_[3] = {1, 1, 1};
+  std::vector<int32_t> cell_label_;
+  std::vector<uint32_t> cell_start_, cell_triangles_;  // CSR: triangles near each cell
   double error_bound_ = 0;
 };
 

@@ -442,7 +442,9 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
   }
   corners_.resize(n);
   degenerate_.resize(n);
+  slot_of_.resize(n);
   for (size_t s = 0; s < n; ++s) {
+    slot_of_[order_[s]] = static_cast<uint32_t>(s);
     const Triangle& t = triangles_[order_[s]];
     corners_[s] = {points_[t[0]], points_[t[1]], points_[t[2]]};
     degenerate_[s] = collinear(corners_[s][0], corners_[s][1], corners_[s][2]) ? 1 : 0;
@@ -507,30 +509,44 @@ void TriangleTree::for_each_candidate_on_line(const Vec3& a, const Vec3& w, doub
   }
 }
 
+void TriangleTree::consider_hit(uint32_t s, const Vec3& a, const Vec3& b, bool ray,
+                                std::optional<SurfaceHit>& best, double& t_best) const {
+  if (degenerate_[s]) return;
+  const Vec3 w = b - a;
+  const auto& c = corners_[s];
+  bool coplanar = false;
+  if (!query_meets_triangle(a, b, ray, c[0], c[1], c[2], &coplanar)) return;
+  double t = a == b ? 0.0 : hit_parameter(a, b, ray, c[0], c[1], c[2], coplanar) + 0.0;
+  // Raised to the (rounded, lowered) entry of the triangle's box: a no-op
+  // but for rounding, and it makes the traversal's pruning exact, so the
+  // answer is the brute-force scan's, bit for bit. (Box entries grow
+  // monotonically from a node to its children: every rounding is monotone.)
+  const Box tb = box_of(c);
+  double t_box = 0.0;
+  if (slab(tb.lo, tb.hi, a, w, ray ? kInf : 1.0, &t_box)) t = std::max(t, t_box);
+  const uint32_t id = order_[s];
+  if (!best || t < best->t || (t == best->t && id < best->triangle)) {
+    best = SurfaceHit{id, closest_point_on_triangle(a + t * w, c[0], c[1], c[2]), t};
+    t_best = t;
+  }
+}
+
 std::optional<SurfaceHit> TriangleTree::first_hit_impl(const Vec3& a, const Vec3& b,
                                                        bool ray) const {
   std::optional<SurfaceHit> best;
   double t_best = kInf;
-  const Vec3 w = b - a;
-  for_each_candidate_on_line(a, w, ray ? kInf : 1.0, &t_best, [&](uint32_t s) {
-    if (degenerate_[s]) return;
-    const auto& c = corners_[s];
-    bool coplanar = false;
-    if (!query_meets_triangle(a, b, ray, c[0], c[1], c[2], &coplanar)) return;
-    double t = a == b ? 0.0 : hit_parameter(a, b, ray, c[0], c[1], c[2], coplanar) + 0.0;
-    // Raised to the (rounded, lowered) entry of the triangle's box: a no-op
-    // but for rounding, and it makes the traversal's pruning exact, so the
-    // answer is the brute-force scan's, bit for bit. (Box entries grow
-    // monotonically from a node to its children: every rounding is monotone.)
-    const Box tb = box_of(c);
-    double t_box = 0.0;
-    if (slab(tb.lo, tb.hi, a, w, ray ? kInf : 1.0, &t_box)) t = std::max(t, t_box);
-    const uint32_t id = order_[s];
-    if (!best || t < best->t || (t == best->t && id < best->triangle)) {
-      best = SurfaceHit{id, closest_point_on_triangle(a + t * w, c[0], c[1], c[2]), t};
-      t_best = t;
-    }
-  });
+  for_each_candidate_on_line(a, b - a, ray ? kInf : 1.0, &t_best,
+                             [&](uint32_t s) { consider_hit(s, a, b, ray, best, t_best); });
+  return best;
+}
+
+std::optional<SurfaceHit> TriangleTree::first_hit_among(const Vec3& a, const Vec3& b,
+                                                        const uint32_t* triangles,
+                                                        size_t count) const {
+  std::optional<SurfaceHit> best;
+  double t_best = kInf;
+  for (size_t i = 0; i < count; ++i)
+    consider_hit(slot_of_[triangles[i]], a, b, false, best, t_best);
   return best;
 }
 

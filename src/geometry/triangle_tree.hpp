@@ -107,6 +107,11 @@ class TriangleTree {
   // First triangle met by the closed segment a -> b (smallest t, then smallest
   // triangle id), or nullopt.
   std::optional<SurfaceHit> first_hit(const Vec3& a, const Vec3& b) const;
+  // The same over the listed triangle ids only (repeats allowed), with the
+  // same per-triangle answer: first_hit's own when the list holds every
+  // triangle the segment meets (a grid's candidates near the segment).
+  std::optional<SurfaceHit> first_hit_among(const Vec3& a, const Vec3& b, const uint32_t* triangles,
+                                            size_t count) const;
   // Same for the ray from origin along direction (non-zero, finite). The ray is
   // the one from origin through origin + direction (that point rounded once),
   // so that the exact predicates see two points; t is along that rounded
@@ -204,6 +209,10 @@ class TriangleTree {
   void for_each_candidate_on_line(const Vec3& a, const Vec3& w, double t_max, const double* t_best,
                                   Visit&& visit) const;
   std::optional<SurfaceHit> first_hit_impl(const Vec3& a, const Vec3& b, bool ray) const;
+  // One candidate slot of first_hit_impl: kept in `best` when it is met
+  // earlier (then smaller id) than what best holds.
+  void consider_hit(uint32_t slot, const Vec3& a, const Vec3& b, bool ray,
+                    std::optional<SurfaceHit>& best, double& t_best) const;
   // side(), winding_number() and x_crossings() share one traversal, which
   // calls on_crossing(triangle id, sign) for each triangle crossed.
   template <typename OnCrossing>
@@ -216,6 +225,7 @@ class TriangleTree {
   std::vector<uint32_t> order_;               // slot -> triangle id
   std::vector<std::array<Vec3, 3>> corners_;  // slot -> vertex coordinates
   std::vector<uint8_t> degenerate_;           // slot -> collinear vertices
+  std::vector<uint32_t> slot_of_;             // triangle id -> slot
   int depth_ = 0;
 
   // The far field of a node for generalized_winding_number, about the

@@ -169,8 +169,9 @@ Mesh run(const Domain& domain, const MeshCriteria& asked, const MeshOptions& opt
   if (options.surface_only) {
     keep_surface(mesh);
     if (why == StopReason::done && mesh.triangles.empty())
-      throw DomainError("no facet of the mesh is on the domain's surfaces: its parts are smaller "
-                        "than its initial points resolve");
+      throw DomainError(
+          "no facet of the mesh is on the domain's surfaces: its parts are smaller "
+          "than its initial points resolve");
   } else if (why == StopReason::done && mesh.tetrahedra.empty()) {
     const double h = domain.sampling_resolution();
     throw DomainError(

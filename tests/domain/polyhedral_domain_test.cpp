@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <string>
@@ -50,6 +51,12 @@ std::map<int, double> volumes(const Mesh& m) {
 
 double ball(double r) {
   return 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
+
+std::string util_point(const Vec3& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.17g, %.17g, %.17g)", p.x, p.y, p.z);
+  return text;
 }
 
 // A square [-h, h]^2 at height z, n x n squares cut into triangles: an open
@@ -402,6 +409,54 @@ TEST(HybridDomain, CubeBeforeSphere) {
   EXPECT_NEAR(v.at(1), 1.2 * 1.2 * 1.2, 0.03);
   EXPECT_NEAR(v.at(2), 7.0 / 8.0 * ball(1), 0.05 * ball(1));
   EXPECT_THROW(make_hybrid_domain({}), DomainError);
+}
+
+// The grid's shortcuts (a label per region of cells no triangle comes near,
+// candidate triangles near short segments) answer what the ray and the tree
+// answer, on nested spheres, a bounded sheet and a complex, at random points
+// and segments of every length, and at points on the grid's cell faces.
+TEST(PolyhedralDomain, GridAnswersAsTheRayAndTheTree) {
+  std::vector<PolyhedralInput> inputs(3);
+  inputs[0].surfaces.push_back(named(icosphere(3, 1.0), "outer"));
+  inputs[0].surfaces.push_back(named(icosphere(2, 0.5, {0.1, 0, 0}), "inner"));
+  inputs[1].bounding.push_back(named(box_surface({-1, -1, -1}, {1, 1, 1}), "box"));
+  inputs[1].surfaces.push_back(named(square_sheet(0.5, 0.25, 4), "sheet"));
+  inputs[2] = two_cubes();
+  uint64_t state = 12345;
+  auto unit = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-53;
+  };
+  for (const auto& in : inputs) {
+    const PolyhedralDomain d(in);
+    const Bbox b = d.bbox();
+    auto random_point = [&] {
+      Vec3 p;
+      for (int i = 0; i < 3; ++i) p[i] = b.min[i] - 0.1 + (b.max[i] - b.min[i] + 0.2) * unit();
+      return p;
+    };
+    size_t hits = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const Vec3 p = random_point();
+      // Snapped to a grid-aligned coordinate now and then: on cell faces.
+      Vec3 q = p;
+      if (k % 4 == 0) q.x = std::round(q.x * 8) / 8;
+      ASSERT_EQ(d.subdomain(q), d.subdomain_by_ray(q)) << util_point(q);
+      const double len = std::pow(10.0, -3 + 3 * unit());
+      const Vec3 e = p + len * Vec3{unit() - 0.5, unit() - 0.5, unit() - 0.5};
+      const auto fast = d.intersect(p, e);
+      const auto slow = d.tree().first_hit(p, e);
+      ASSERT_EQ(bool(fast), bool(slow)) << util_point(p) << " " << util_point(e);
+      if (fast) {
+        ++hits;
+        // Equal but for the clipping of segments that leave the box, which
+        // moves the parameter by rounding.
+        EXPECT_LT(norm(fast->point - slow->point), 1e-12) << util_point(p);
+        EXPECT_EQ(fast->patch, d.triangle_patch(slow->triangle));
+      }
+    }
+    EXPECT_GT(hits, 20u);
+  }
 }
 
 }  // namespace
