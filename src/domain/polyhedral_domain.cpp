@@ -248,7 +248,7 @@ void PolyhedralDomain::build_grid() {
   grid_origin_ = clip_box_.min;
   const size_t cells = size_t(grid_n_[0] * grid_n_[1] * grid_n_[2]);
   // -2: touched by a triangle (the ray answers there); -1: not yet labelled.
-  cell_label_.assign(cells, -1);
+  cell_region_.assign(cells, -1);
   const double margin = 1e-6 * grid_h_;
   auto index = [&](int64_t x, int64_t y, int64_t z) {
     return size_t((z * grid_n_[1] + y) * grid_n_[0] + x);
@@ -271,7 +271,7 @@ void PolyhedralDomain::build_grid() {
           const Vec3 cl = grid_origin_ + grid_h_ * Vec3{double(x), double(y), double(z)};
           const Vec3 ch = cl + Vec3{grid_h_, grid_h_, grid_h_};
           if (!triangle_near_box(a, b, c, cl, ch, margin)) continue;
-          cell_label_[k] = -2;
+          cell_region_[k] = -2;
           near.push_back({uint32_t(k), uint32_t(t)});
         }
   }
@@ -286,14 +286,24 @@ void PolyhedralDomain::build_grid() {
   // between two of its points meets no triangle. One ray per region.
   std::vector<size_t> stack;
   for (size_t start = 0; start < cells; ++start) {
-    if (cell_label_[start] != -1) continue;
+    if (cell_region_[start] != -1) continue;
     const int64_t sx = int64_t(start % size_t(grid_n_[0]));
     const int64_t sy = int64_t(start / size_t(grid_n_[0]) % size_t(grid_n_[1]));
     const int64_t sz = int64_t(start / size_t(grid_n_[0] * grid_n_[1]));
     const Vec3 centre =
         grid_origin_ + grid_h_ * Vec3{double(sx) + 0.5, double(sy) + 0.5, double(sz) + 0.5};
-    const int label = ray_label(centre);
-    cell_label_[start] = label;
+    // The region's parities (the solids, or a complex's subdomains, whose
+    // crossings are odd there) and its label.
+    std::vector<uint32_t> crossed;
+    tree_->x_crossings(centre, crossed);
+    std::vector<int> odd;
+    toggle_crossed(crossed, odd);
+    std::vector<int> copy = odd;
+    const int label = complex_ ? label_of_odd(copy, centre) : label_of_solids(copy);
+    const int32_t region = int32_t(region_label_.size());
+    region_label_.push_back(label);
+    region_set_.push_back(std::move(odd));
+    cell_region_[start] = region;
     stack.push_back(start);
     while (!stack.empty()) {
       const size_t k = stack.back();
@@ -308,8 +318,8 @@ void PolyhedralDomain::build_grid() {
             q[2] >= grid_n_[2])
           continue;
         const size_t m = index(q[0], q[1], q[2]);
-        if (cell_label_[m] != -1) continue;
-        cell_label_[m] = label;
+        if (cell_region_[m] != -1) continue;
+        cell_region_[m] = region;
         stack.push_back(m);
       }
     }
@@ -572,8 +582,70 @@ int PolyhedralDomain::subdomain(const Vec3& p) const {
   for (int i = 0; i < 3; ++i)
     if (p[i] < box_.min[i] || p[i] > box_.max[i]) return 0;
   const int64_t c = cell_of(p);
-  if (c >= 0 && cell_label_[size_t(c)] >= 0) return cell_label_[size_t(c)];
-  return ray_label(p);
+  if (c < 0) return ray_label(p);
+  const int32_t r = cell_region_[size_t(c)];
+  if (r >= 0) return region_label_[size_t(r)];
+  return walk_label(p, c);
+}
+
+int PolyhedralDomain::walk_label(const Vec3& p, int64_t c) const {
+  // Along the cells of p's row towards +x to the first one no triangle comes
+  // near: the perturbed ray's crossings up to that cell's face, from the
+  // triangles of the cells passed, turn that region's parities into p's.
+  const int64_t nx = grid_n_[0];
+  const int64_t x = c % nx;
+  int64_t end = x + 1;
+  while (end < nx && end - x <= kWalkCells && cell_region_[size_t(c + end - x)] < 0) ++end;
+  if (end - x > kWalkCells) return ray_label(p);
+  thread_local std::vector<uint32_t> candidates, crossed;
+  candidates.clear();
+  for (int64_t k = c; k < c + end - x; ++k)
+    candidates.insert(candidates.end(), cell_triangles_.begin() + cell_start_[size_t(k)],
+                      cell_triangles_.begin() + cell_start_[size_t(k) + 1]);
+  if (candidates.size() > kWalkTriangles) return ray_label(p);
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  const double x_end = grid_origin_.x + grid_h_ * double(end);
+  tree_->x_crossings_before(p, x_end, candidates.data(), candidates.size(), crossed);
+  // The region past the last cell; beyond the grid every parity is even.
+  thread_local std::vector<int> odd;
+  odd.clear();
+  if (end < nx) {
+    const auto& set = region_set_[size_t(cell_region_[size_t(c + end - x)])];
+    odd.assign(set.begin(), set.end());
+  }
+  toggle_crossed(crossed, odd);
+  return complex_ ? label_of_odd(odd, p) : label_of_solids(odd);
+}
+
+void PolyhedralDomain::toggle_crossed(const std::vector<uint32_t>& crossed,
+                                      std::vector<int>& odd) const {
+  auto toggle = [&](int v) {
+    const auto it = std::find(odd.begin(), odd.end(), v);
+    if (it == odd.end())
+      odd.push_back(v);
+    else
+      odd.erase(it);
+  };
+  for (uint32_t t : crossed) {
+    if (!complex_) {
+      if (closed_[surface_of_[t]]) toggle(surface_of_[t]);
+      continue;
+    }
+    if (sides_[t].first > 0) toggle(sides_[t].first);
+    if (sides_[t].second > 0) toggle(sides_[t].second);
+  }
+}
+
+int PolyhedralDomain::label_of_odd(std::vector<int>& odd, const Vec3& p) const {
+  if (odd.empty()) return 0;
+  if (odd.size() > 1) {
+    std::sort(odd.begin(), odd.end());
+    throw DomainError("the complex's subdomain pairs disagree at " + util::format_point(p) +
+                      ": subdomains " + std::to_string(odd[0]) + " and " + std::to_string(odd[1]) +
+                      " both contain it");
+  }
+  return odd.front();
 }
 
 int64_t PolyhedralDomain::cell_of(const Vec3& p) const {
@@ -588,43 +660,11 @@ int64_t PolyhedralDomain::cell_of(const Vec3& p) const {
 
 int PolyhedralDomain::ray_label(const Vec3& p) const {
   thread_local std::vector<uint32_t> crossed;
-  tree_->x_crossings(p, crossed);
-  if (!complex_) {
-    thread_local std::vector<int> odd;
-    odd.clear();
-    for (uint32_t t : crossed) {
-      const int s = surface_of_[t];
-      if (!closed_[s]) continue;
-      const auto it = std::find(odd.begin(), odd.end(), s);
-      if (it == odd.end())
-        odd.push_back(s);
-      else
-        odd.erase(it);
-    }
-    return label_of_solids(odd);
-  }
   thread_local std::vector<int> odd;
+  tree_->x_crossings(p, crossed);
   odd.clear();
-  auto toggle = [&](int label) {
-    if (label == 0) return;
-    const auto it = std::find(odd.begin(), odd.end(), label);
-    if (it == odd.end())
-      odd.push_back(label);
-    else
-      odd.erase(it);
-  };
-  for (uint32_t t : crossed) {
-    toggle(sides_[t].first);
-    toggle(sides_[t].second);
-  }
-  if (odd.empty()) return 0;
-  if (odd.size() > 1) {
-    std::sort(odd.begin(), odd.end());
-    throw DomainError("the complex's subdomain pairs disagree at " + util::format_point(p) +
-                      ": subdomains " + std::to_string(odd[0]) + " and " + std::to_string(odd[1]) +
-                      " both contain it");
-  }
-  return odd.front();
+  toggle_crossed(crossed, odd);
+  return complex_ ? label_of_odd(odd, p) : label_of_solids(odd);
 }
 
 std::optional<SurfacePoint> PolyhedralDomain::intersect(const Vec3& a, const Vec3& b) const {
@@ -655,17 +695,17 @@ std::optional<SurfacePoint> PolyhedralDomain::intersect(const Vec3& a, const Vec
     tb1 = std::min(tb1, u1);
   }
   if (ta0 > ta1 || tb0 > tb1) return std::nullopt;
-  thread_local std::vector<uint32_t> candidates;
-  if (near_triangles(a, b, candidates)) {
-    if (candidates.empty()) return std::nullopt;
-    const auto hit = tree_->first_hit_among(a, b, candidates.data(), candidates.size());
-    if (!hit) return std::nullopt;
-    return SurfacePoint{hit->point, patch_[hit->triangle]};
-  }
   // First box point from a = a + ta0 (b - a) = b + tb1 (a - b); last = a + ta1 (b - a)
   // = b + tb0 (a - b).
   const Vec3 p = ta0 == 0 ? a : ta0 <= 0.5 ? a + ta0 * (b - a) : b + tb1 * (a - b);
   const Vec3 q = tb0 == 0 ? b : tb0 <= 0.5 ? b + tb0 * (a - b) : a + ta1 * (b - a);
+  thread_local std::vector<uint32_t> candidates;
+  if (near_triangles(p, q, candidates)) {
+    if (candidates.empty()) return std::nullopt;
+    const auto hit = tree_->first_hit_among(p, q, candidates.data(), candidates.size());
+    if (!hit) return std::nullopt;
+    return SurfacePoint{hit->point, patch_[hit->triangle]};
+  }
   const auto hit = tree_->first_hit(p, q);
   if (!hit) return std::nullopt;
   return SurfacePoint{hit->point, patch_[hit->triangle]};

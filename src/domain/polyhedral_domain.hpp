@@ -76,6 +76,17 @@ class PolyhedralDomain final : public Domain {
   // The subdomain by the perturbed ray's parities (what subdomain() answers
   // where the grid cannot).
   int ray_label(const Vec3& p) const;
+  // The subdomain of p in cell c (one a triangle comes near) from the
+  // crossings up to the next cell of its row that none comes near, within
+  // kWalkCells cells and kWalkTriangles triangles; else ray_label.
+  int walk_label(const Vec3& p, int64_t c) const;
+  static constexpr int64_t kWalkCells = 16;
+  static constexpr size_t kWalkTriangles = 256;
+  // Toggles in `odd` the closed surfaces (or a complex's subdomains) of the
+  // crossed triangles; the label of a complex's odd set (DomainError when
+  // two subdomains claim p).
+  void toggle_crossed(const std::vector<uint32_t>& crossed, std::vector<int>& odd) const;
+  int label_of_odd(std::vector<int>& odd, const Vec3& p) const;
   // The grid over clip_box_: which cells a triangle comes near, and one label
   // per face-connected region of the others.
   void build_grid();
@@ -108,13 +119,15 @@ class PolyhedralDomain final : public Domain {
   Bbox box_{};
   Bbox clip_box_{};  // box_ with a margin of 1e-6 of its diagonal
   // A uniform grid over clip_box_ (build_grid): per cell, -2 when a triangle
-  // comes within a millionth of a cell of it, else the label of its points.
+  // comes within a millionth of a cell of it, else its region of such cells.
   // Most label points and dual segments of a mesh are in such cells, where
   // subdomain() is a lookup and intersect() needs no tree walk.
   Vec3 grid_origin_{};
   double grid_h_ = 1;
   int64_t grid_n_[3] = {1, 1, 1};
-  std::vector<int32_t> cell_label_;
+  std::vector<int32_t> cell_region_;          // per cell: -2 near a triangle, else its region
+  std::vector<int> region_label_;             // per region: the label of its points
+  std::vector<std::vector<int>> region_set_;  // per region: its odd solids or subdomains
   std::vector<uint32_t> cell_start_, cell_triangles_;  // CSR: triangles near each cell
   double error_bound_ = 0;
 };

@@ -645,20 +645,41 @@ void TriangleTree::walk_ray_x(const Vec3& p, bool* on_surface, OnCrossing&& on_c
       if (!*on_surface && in_closed_box(c, p) && point_on_triangle(p, c[0], c[1], c[2])) {
         *on_surface = true;
       }
-      // Vertical triangles (zero area in (y, z)) are never crossed by the
-      // perturbed ray: it meets their projected segment nowhere.
-      const int st = o2(c[0], c[1], c[2], 0);
-      if (st == 0) continue;
-      if (perturbed_o2_yz(c[0], c[1], p) != st || perturbed_o2_yz(c[1], c[2], p) != st ||
-          perturbed_o2_yz(c[2], c[0], p) != st) {
-        continue;
-      }
-      // orient3d(c, p + s e_x) = orient3d(c, p) + s n.x with sign(n.x) = st:
-      // the plane lies ahead when orient3d(c, p) has the sign -st; zero means
-      // p is on the closed triangle (found above).
-      const int d = orient3d(c[0], c[1], c[2], p);
-      if (d == -st) on_crossing(order_[s], st);
+      const int st = x_crossing(s, p);
+      if (st != 0) on_crossing(order_[s], st);
     }
+  }
+}
+
+int TriangleTree::x_crossing(uint32_t s, const Vec3& p) const {
+  const auto& c = corners_[s];
+  // Vertical triangles (zero area in (y, z)) are never crossed by the
+  // perturbed ray: it meets their projected segment nowhere.
+  const int st = o2(c[0], c[1], c[2], 0);
+  if (st == 0) return 0;
+  if (perturbed_o2_yz(c[0], c[1], p) != st || perturbed_o2_yz(c[1], c[2], p) != st ||
+      perturbed_o2_yz(c[2], c[0], p) != st) {
+    return 0;
+  }
+  // orient3d(c, p + s e_x) = orient3d(c, p) + s n.x with sign(n.x) = st:
+  // the plane lies ahead when orient3d(c, p) has the sign -st; zero means
+  // p is on the closed triangle (side() finds that apart).
+  return orient3d(c[0], c[1], c[2], p) == -st ? st : 0;
+}
+
+void TriangleTree::x_crossings_before(const Vec3& p, double x_end, const uint32_t* triangles,
+                                      size_t count, std::vector<uint32_t>& crossed) const {
+  crossed.clear();
+  const Vec3 end{x_end, p.y, p.z};
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t s = slot_of_[triangles[i]];
+    if (degenerate_[s]) continue;
+    const int st = x_crossing(s, p);
+    if (st == 0) continue;
+    // Past the plane at `end` (the linear relation above at s = x_end - p.x):
+    // the crossing lies before x_end.
+    const auto& c = corners_[s];
+    if (orient3d(c[0], c[1], c[2], end) == st) crossed.push_back(triangles[i]);
   }
 }
 

@@ -145,6 +145,13 @@ class TriangleTree {
   // order; each once), for domains that find a point's subdomain from the
   // parity of each subdomain's boundary triangles. `crossed` is cleared first.
   void x_crossings(const Vec3& p, std::vector<uint32_t>& crossed) const;
+  // The same over the listed triangle ids (no repeats), keeping the crossings
+  // before x = x_end (> p.x): x_crossings' answer on the ray's part up to
+  // x_end when the list holds every triangle that part may cross and no
+  // triangle passes through (x_end, p.y, p.z) (a point of a grid cell no
+  // triangle comes near).
+  void x_crossings_before(const Vec3& p, double x_end, const uint32_t* triangles, size_t count,
+                          std::vector<uint32_t>& crossed) const;
 
   size_t triangle_count() const { return triangles_.size(); }
   size_t node_count() const { return nodes_.size(); }
@@ -218,6 +225,9 @@ class TriangleTree {
   template <typename OnCrossing>
   void walk_ray_x(const Vec3& p, bool* on_surface, OnCrossing&& on_crossing) const;
   void ray_x(const Vec3& p, bool* on_surface, int* winding, int* parity) const;
+  // The perturbed ray from p crosses slot s: the sign of the triangle's
+  // normal along x (+1 leaving, -1 entering), else 0.
+  int x_crossing(uint32_t slot, const Vec3& p) const;
 
   std::vector<Vec3> points_;
   std::vector<Triangle> triangles_;
