@@ -445,6 +445,13 @@ def test_surfaces(tmp):
     with open(out) as f:
         head = f.read().split()
     check(head[0] == "OFF" and int(head[2]) > 20, "--surface-only: OFF header %r" % head[:4])
+    # --repair turns the flipped triangle back and says so.
+    out = os.path.join(tmp, "repaired.mesh")
+    p = run(["mesh", "--input", os.path.join(SURFACES, "flipped_cube.off"), "--repair",
+             "--facet-size", "0.4", "--no-optimize", "-o", out])
+    check("tessa: --repair: '%s': flipped 1 triangle" % os.path.join(SURFACES, "flipped_cube.off")
+          in p.stderr, "--repair: no report of the flip: %r" % p.stderr)
+    meshcheck(out, "--repair")
     # Robust: the open cube's winding-number solid.
     out = os.path.join(tmp, "robust.mesh")
     p = run(["mesh", "--input", open_cube, "--robust", "--facet-size", "0.3", "-o", out])
