@@ -59,7 +59,8 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a) {
       ->group(group);
   cmd.add_flag("--robust", a.robust,
                "for open, self-intersecting or non-manifold --input surfaces: the solid is where "
-               "their generalized winding number exceeds 1/2, meshed as an implicit surface")
+               "their generalized winding number exceeds 1/2, meshed as an implicit surface "
+               "(after the repairs of --repair, which orient the pieces alike)")
       ->group(group);
 }
 
@@ -109,10 +110,13 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
     PolyhedralSurface s;
     s.surface = read_surface(path);
     s.name = path;
-    if (a.repair) {
+    // --robust repairs too: the winding number needs the triangles oriented
+    // alike (a surface with pieces turned inside out has w near 0 there).
+    if (a.repair || a.robust) {
       const SurfaceRepair r = repair_surface(s.surface);
       if (r.changed() || r.unorientable_components)
-        std::fprintf(stderr, "tessa: --repair: '%s': %s\n", path.c_str(), r.summary().c_str());
+        std::fprintf(stderr, "tessa: %s: '%s': %s\n", a.repair ? "--repair" : "--robust",
+                     path.c_str(), r.summary().c_str());
     }
     d.surfaces.push_back(s.surface);
     return s;

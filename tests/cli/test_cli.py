@@ -452,6 +452,13 @@ def test_surfaces(tmp):
     check("tessa: --repair: '%s': flipped 1 triangle" % os.path.join(SURFACES, "flipped_cube.off")
           in p.stderr, "--repair: no report of the flip: %r" % p.stderr)
     meshcheck(out, "--repair")
+    # --robust orients the pieces alike first (the winding number needs it).
+    out = os.path.join(tmp, "robust_flipped.mesh")
+    p = run(["mesh", "--input", os.path.join(SURFACES, "flipped_cube.off"), "--robust",
+             "--facet-size", "0.4", "--no-optimize", "-o", out])
+    check("tessa: --robust: '%s': flipped 1 triangle" % os.path.join(SURFACES, "flipped_cube.off")
+          in p.stderr, "--robust: no report of the flip: %r" % p.stderr)
+    meshcheck(out, "--robust on a flipped triangle")
     # Robust: the open cube's winding-number solid.
     out = os.path.join(tmp, "robust.mesh")
     p = run(["mesh", "--input", open_cube, "--robust", "--facet-size", "0.3", "-o", out])

@@ -110,5 +110,23 @@ TEST(RobustSurface, NothingToTakeAnInsideFrom) {
   EXPECT_NE(input_error(s), "");  // index out of range, named by the tree
 }
 
+// An open sheet encloses nothing: w is +-1/2 beside it and 0 elsewhere.
+// Named at once, rather than left to the mesher as an empty domain, while a
+// sphere with a small hole still has its solid. (Half a sphere has one too:
+// w exceeds 1/2 under its dome.)
+TEST(RobustSurface, ASurfaceThatEnclosesNoSolidIsNamed) {
+  TriangleSurface sheet;
+  sheet.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  sheet.triangles = {{0, 1, 2}, {0, 2, 3}};
+  sheet.patch = {1, 1};
+  EXPECT_NE(input_error(sheet).find("the surface encloses no solid"), std::string::npos)
+      << input_error(sheet);
+  const TriangleSurface s = test::icosphere(3);
+  TriangleSurface holed = s;
+  holed.triangles.resize(holed.triangles.size() - 8);
+  holed.patch.resize(holed.triangles.size());
+  EXPECT_EQ(input_error(holed), "");
+}
+
 }  // namespace
 }  // namespace tessa
