@@ -449,7 +449,6 @@ TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<Triangle> trian
     corners_[s] = {points_[t[0]], points_[t[1]], points_[t[2]]};
     degenerate_[s] = collinear(corners_[s][0], corners_[s][1], corners_[s][2]) ? 1 : 0;
   }
-  build_expansions();
 }
 
 void TriangleTree::extend(Box& into, const Box& b) {
@@ -545,8 +544,19 @@ std::optional<SurfaceHit> TriangleTree::first_hit_among(const Vec3& a, const Vec
                                                         size_t count) const {
   std::optional<SurfaceHit> best;
   double t_best = kInf;
-  for (size_t i = 0; i < count; ++i)
-    consider_hit(slot_of_[triangles[i]], a, b, false, best, t_best);
+  // The segment's box against each triangle's (exact comparisons): most
+  // candidates of the cells around a segment are beside it.
+  const Vec3 lo{std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
+  const Vec3 hi{std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t s = slot_of_[triangles[i]];
+    const auto& c = corners_[s];
+    bool apart = false;
+    for (int k = 0; k < 3 && !apart; ++k)
+      apart = std::max({c[0][k], c[1][k], c[2][k]}) < lo[k] ||
+              std::min({c[0][k], c[1][k], c[2][k]}) > hi[k];
+    if (!apart) consider_hit(s, a, b, false, best, t_best);
+  }
   return best;
 }
 
@@ -770,7 +780,7 @@ std::array<double, 6> mean_outer(const std::array<Vec3, 3>& u) {
 
 }  // namespace
 
-void TriangleTree::build_expansions() {
+void TriangleTree::build_expansions() const {
   // Children come after their parent in nodes_, so one backward pass sees
   // both children of an inner node done. Leaves sum their triangles; an inner
   // node shifts its children's moments to its own centre (d = d_child + t,
@@ -836,6 +846,7 @@ void TriangleTree::build_expansions() {
 
 double TriangleTree::generalized_winding_number(const Vec3& p, double accuracy) const {
   if (nodes_.empty()) return 0.0;
+  std::call_once(*expansions_once_, [this] { build_expansions(); });
   // Compared squared; infinity * 0 is NaN and never compares greater, so an
   // infinite accuracy descends everywhere.
   const double beta = accuracy < 1.0 ? 1.0 : accuracy;

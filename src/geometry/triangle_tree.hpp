@@ -37,6 +37,8 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -251,8 +253,11 @@ class TriangleTree {
     std::array<double, 18> second{};
     double radius = 0.0;
   };
-  void build_expansions();
-  std::vector<Expansion> expansion_;
+  // Built on the first winding-number query (once, thread-safely): the other
+  // users of the tree (the polyhedral domain) never pay for them.
+  void build_expansions() const;
+  mutable std::vector<Expansion> expansion_;
+  mutable std::unique_ptr<std::once_flag> expansions_once_ = std::make_unique<std::once_flag>();
 };
 
 template <typename Visit>
