@@ -101,7 +101,9 @@ void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool
         all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
       all.patch.insert(all.patch.end(), s.patch.begin(), s.patch.end());
     }
-    distance = surface_distance(mesh, all);
+    // Corners and centroids only: the report's figure at a third of the
+    // default sampling's cost (meshcheck.py --surface samples more).
+    distance = surface_distance(mesh, all, 1);
     diagonal = norm(hi - lo);
   }
   if (stats) {

@@ -275,6 +275,14 @@ void PolyhedralDomain::build_grid() {
           near.push_back({uint32_t(k), uint32_t(t)});
         }
   }
+  // The blocks of kBlock^3 cells with a cell near a triangle.
+  for (int i = 0; i < 3; ++i) block_n_[i] = (grid_n_[i] + kBlock - 1) / kBlock;
+  block_near_.assign(size_t(block_n_[0] * block_n_[1] * block_n_[2]), 0);
+  for (const auto& [k, t] : near) {
+    const int64_t x = int64_t(k) % grid_n_[0], y = int64_t(k) / grid_n_[0] % grid_n_[1],
+                  z = int64_t(k) / (grid_n_[0] * grid_n_[1]);
+    block_near_[size_t(((z / kBlock) * block_n_[1] + y / kBlock) * block_n_[0] + x / kBlock)] = 1;
+  }
   // The triangles near each cell, in id order (CSR).
   std::sort(near.begin(), near.end());
   cell_start_.assign(cells + 1, 0);
@@ -340,7 +348,23 @@ bool PolyhedralDomain::near_triangles(const Vec3& a, const Vec3& b,
     lo[i] = std::max<int64_t>(0, int64_t(std::floor(u0 - 1e-6)));
     hi[i] = std::min<int64_t>(grid_n_[i] - 1, int64_t(std::floor(u1 + 1e-6)));
     count *= hi[i] - lo[i] + 1;
-    if (count > kNearCells) return false;  // long: the tree is faster
+  }
+  if (count > kNearCells) {
+    // Long for the fine cells: in blocks of kBlock^3 cells, a segment whose
+    // box lies in blocks without a triangle-near cell meets nothing.
+    int64_t blocks = 1;
+    int64_t blo[3], bhi[3];
+    for (int i = 0; i < 3; ++i) {
+      blo[i] = lo[i] / kBlock;
+      bhi[i] = hi[i] / kBlock;
+      blocks *= bhi[i] - blo[i] + 1;
+    }
+    if (blocks > kNearCells) return false;  // the tree is faster
+    for (int64_t z = blo[2]; z <= bhi[2]; ++z)
+      for (int64_t y = blo[1]; y <= bhi[1]; ++y)
+        for (int64_t x = blo[0]; x <= bhi[0]; ++x)
+          if (block_near_[size_t((z * block_n_[1] + y) * block_n_[0] + x)]) return false;
+    return true;
   }
   for (int64_t z = lo[2]; z <= hi[2]; ++z)
     for (int64_t y = lo[1]; y <= hi[1]; ++y)

@@ -94,10 +94,12 @@ class PolyhedralDomain final : public Domain {
   int64_t cell_of(const Vec3& p) const;
   // The triangles near the cells around the segment's box (every triangle
   // that meets the segment among them, some several times), and true; false
-  // when the segment leaves the grid or spans more than kNearCells cells or
+  // when the segment leaves the grid, spans more than kNearCells cells (and
+  // blocks of cells near a triangle, or more than kNearCells blocks) or
   // kNearTriangles candidates (the tree is faster then).
   bool near_triangles(const Vec3& a, const Vec3& b, std::vector<uint32_t>& out) const;
   static constexpr int64_t kNearCells = 27;
+  static constexpr int64_t kBlock = 8;  // cells per block side
   static constexpr size_t kNearTriangles = 96;
 
   std::vector<Vec3> points_;                        // merged by exact coordinates
@@ -129,6 +131,8 @@ class PolyhedralDomain final : public Domain {
   std::vector<int> region_label_;             // per region: the label of its points
   std::vector<std::vector<int>> region_set_;  // per region: its odd solids or subdomains
   std::vector<uint32_t> cell_start_, cell_triangles_;  // CSR: triangles near each cell
+  int64_t block_n_[3] = {1, 1, 1};
+  std::vector<uint8_t> block_near_;  // per block of kBlock^3 cells: one is near a triangle
   double error_bound_ = 0;
 };
 
