@@ -110,9 +110,12 @@ bool query_meets_triangle(const Vec3& a, const Vec3& b, bool ray, const Vec3& t0
                           const Vec3& t2, bool* coplanar) {
   *coplanar = false;
   if (a == b) return !ray && point_on_triangle(a, t0, t1, t2);
-  if (collinear(t0, t1, t2)) return false;
   const int sa = orient3d(t0, t1, t2, a);
   const int sb = ray ? 0 : orient3d(t0, t1, t2, b);
+  // Both ends strictly on one side of the plane: most candidates, decided by
+  // two orientations. (A collinear triangle has every orientation zero.)
+  if (sa * sb > 0) return false;
+  if (collinear(t0, t1, t2)) return false;
   // Plücker signs of the query's line against the three edges (Plücker 1865;
   // the usual form of the test in Platis & Theoharis, "Fast ray-tetrahedron
   // intersection using Plücker coordinates", 2003): the line meets the closed
