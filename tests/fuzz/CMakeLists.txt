@@ -14,10 +14,12 @@ add_executable(medit_fuzz medit_fuzz.cpp ${TESSA_SRC}/io/medit_reader.cpp ${TESS
 target_include_directories(medit_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/include ${TESSA_SRC})
 target_link_options(medit_fuzz PRIVATE -fsanitize=fuzzer)
 
-# The four surface readers (OFF, STL, OBJ, PLY), one target for all: see
-# surface_fuzz.cpp.
+# The four surface readers (OFF, STL, OBJ, PLY), one target for all, and the
+# checks and repair on what they read: see surface_fuzz.cpp.
 add_executable(surface_fuzz surface_fuzz.cpp ${TESSA_SRC}/io/off_reader.cpp
   ${TESSA_SRC}/io/stl_reader.cpp ${TESSA_SRC}/io/obj_reader.cpp ${TESSA_SRC}/io/ply_reader.cpp
-  ${TESSA_SRC}/io/file_text.cpp)
+  ${TESSA_SRC}/io/file_text.cpp ${TESSA_SRC}/domain/surface_check.cpp
+  ${TESSA_SRC}/domain/surface_repair.cpp ${TESSA_SRC}/geometry/triangle_intersection.cpp
+  ${TESSA_SRC}/geometry/triangle_tree.cpp ${TESSA_SRC}/geometry/predicates.cpp)
 target_include_directories(surface_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/include ${TESSA_SRC})
 target_link_options(surface_fuzz PRIVATE -fsanitize=fuzzer)

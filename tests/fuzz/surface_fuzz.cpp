@@ -2,6 +2,7 @@
 // go to io::parse_off, parse_stl, parse_obj and parse_ply in memory, each of
 // which must keep the promise of include/tessa/surface.hpp: a sound
 // TriangleSurface, or an InputError of one printable line naming the input.
+// What they read then goes through diagnose_surface and repair_surface.
 // Anything else is a finding: this target aborts, and sanitizer reports,
 // crashes and hangs end the run anyway.
 //
@@ -59,6 +60,30 @@ void check_surface(const tessa::TriangleSurface& s, const std::string& name) {
   }
 }
 
+// The checks and the repair on what the reader returned (small surfaces:
+// a fan's pairs are quadratic): no exception but LimitError, and repair
+// keeps its promise (nothing repairable left but an unorientable piece's
+// edges).
+void check_diagnosis(const tessa::TriangleSurface& s, const std::string& name) {
+  if (s.triangles.size() > 4096) return;
+  try {
+    const tessa::SurfaceDiagnosis d = tessa::diagnose_surface(s);
+    (void)tessa::describe_faults(d, true);
+    tessa::TriangleSurface fixed = s;
+    const tessa::SurfaceRepair r = tessa::repair_surface(fixed);
+    (void)r.summary();
+    const tessa::SurfaceDiagnosis after = tessa::diagnose_surface(fixed);
+    if (after.coincident_vertices.count || after.repeated_index_triangles.count ||
+        after.degenerate_triangles.count || after.duplicate_triangles.count ||
+        (after.inconsistent_edges.count && !r.unorientable_components)) {
+      finding(name + ": repair left something repairable: " + tessa::describe_faults(after, false));
+    }
+  } catch (const tessa::LimitError&) {
+  } catch (const std::exception& e) {
+    finding(name + ": checks threw: " + e.what());
+  }
+}
+
 template <class Parse>
 void run(Parse parse, std::string_view bytes, const std::string& name) {
   tessa::TriangleSurface s;
@@ -73,6 +98,7 @@ void run(Parse parse, std::string_view bytes, const std::string& name) {
     finding(name + ": a non-standard exception");
   }
   check_surface(s, name);
+  check_diagnosis(s, name);
 }
 
 }  // namespace
