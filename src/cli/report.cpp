@@ -113,8 +113,12 @@ void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool
   const QualityReport q = quality(mesh);
   std::printf("wrote %s: %zu vertices, %zu tetrahedra, %zu surface triangles\n", output.c_str(),
               q.vertices, q.tetrahedra, q.surface_triangles);
-  std::printf("dihedral angles %.2f .. %.2f degrees, radius-edge ratio max %.3f mean %.3f\n",
-              q.dihedral_min, q.dihedral_max, q.radius_edge_max, q.radius_edge_mean);
+  if (q.tetrahedra > 0) {
+    std::printf("dihedral angles %.2f .. %.2f degrees, radius-edge ratio max %.3f mean %.3f\n",
+                q.dihedral_min, q.dihedral_max, q.radius_edge_max, q.radius_edge_mean);
+  } else {
+    std::printf("a surface mesh: no tetrahedra, so no dihedral angles\n");
+  }
   if (refined) {
     std::printf("refinement %.3f s, optimization %.3f s, total %.3f s (%s)\n", mesh.times.refine,
                 mesh.times.optimize, mesh.times.total, to_string(mesh.stop_reason));

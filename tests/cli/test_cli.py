@@ -445,6 +445,8 @@ def test_surfaces(tmp):
     with open(out) as f:
         head = f.read().split()
     check(head[0] == "OFF" and int(head[2]) > 20, "--surface-only: OFF header %r" % head[:4])
+    check("nan" not in p.stdout and "no tetrahedra" in p.stdout,
+          "--surface-only: the summary speaks of angles: %r" % p.stdout)
     # --repair turns the flipped triangle back and says so.
     out = os.path.join(tmp, "repaired.mesh")
     p = run(["mesh", "--input", os.path.join(SURFACES, "flipped_cube.off"), "--repair",
