@@ -33,6 +33,8 @@ tessa_bench(bench_triangle_tree)
 # The surface checks and repair on the same kind of torus (diagnose with and
 # without the self-intersection search, repair of the torus inside out).
 tessa_bench(bench_surface_check)
+# Its surfaces are the tests' (tests/common/surfaces.hpp).
+target_include_directories(bench_surface_check PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # Implicit-domain meshing (the manual's "Implicit Function" table): Tessa's
 # make_mesh and CGAL Mesh_3 on the same function and criteria

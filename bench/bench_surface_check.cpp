@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/surfaces.hpp"
 #include "geometry/triangle_tree.hpp"
 #include "tessa/surface.hpp"
 
@@ -27,60 +28,12 @@ namespace {
 tessa::TriangleSurface torus(size_t triangles) {
   const int nv = std::max(3, int(std::sqrt(double(triangles) / 6.4)));
   const int nu = std::max(3, int(double(triangles) / (2.0 * nv)));
-  tessa::TriangleSurface s;
-  for (int i = 0; i < nu; ++i) {
-    const double u = 2 * std::numbers::pi * i / nu;
-    for (int j = 0; j < nv; ++j) {
-      const double v = 2 * std::numbers::pi * j / nv, r = 3 + std::cos(v);
-      s.points.push_back({r * std::cos(u), r * std::sin(u), std::sin(v)});
-    }
-  }
-  auto id = [&](int i, int j) { return static_cast<uint32_t>((i % nu) * nv + (j % nv)); };
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  s.patch.assign(s.triangles.size(), 1);
-  return s;
+  return tessa::test::torus(nu, nv, 3.0, 1.0);
 }
 
 // The unit cube, each face an n x n grid of squares cut in two, outward.
 tessa::TriangleSurface grid_cube(size_t triangles) {
-  const int n = std::max(1, int(std::sqrt(double(triangles) / 12.0)));
-  tessa::TriangleSurface s;
-  std::map<std::array<int, 3>, uint32_t> ids;
-  auto id = [&](std::array<int, 3> g) {
-    const auto [it, fresh] = ids.emplace(g, static_cast<uint32_t>(s.points.size()));
-    if (fresh) s.points.push_back({g[0] / double(n), g[1] / double(n), g[2] / double(n)});
-    return it->second;
-  };
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side = 0; side < 2; ++side) {
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          auto g = [&](int a, int b) {
-            std::array<int, 3> p{};
-            p[axis] = side * n;
-            p[(axis + 1) % 3] = a;
-            p[(axis + 2) % 3] = b;
-            return id(p);
-          };
-          const uint32_t a = g(i, j), b = g(i + 1, j), c = g(i + 1, j + 1), d = g(i, j + 1);
-          if (side == 1) {
-            s.triangles.push_back({a, b, c});
-            s.triangles.push_back({a, c, d});
-          } else {
-            s.triangles.push_back({a, c, b});
-            s.triangles.push_back({a, d, c});
-          }
-        }
-      }
-    }
-  }
-  s.patch.assign(s.triangles.size(), 1);
-  return s;
+  return tessa::test::grid_cube(std::max(1, int(std::sqrt(double(triangles) / 12.0))));
 }
 
 // A disk of n triangles around its centre (open).

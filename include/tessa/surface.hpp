@@ -36,6 +36,10 @@ struct TriangleSurface {
 // with no triangles is no error: the surface is then empty.
 TriangleSurface read_surface(const std::string& path);
 
+// The surfaces as one: points and triangles in order, each surface's indices
+// moved past the points before it, patches as they were.
+TriangleSurface join_surfaces(const std::vector<TriangleSurface>& surfaces);
+
 // OFF, ASCII: the header `OFF` (or `COFF`, `NOFF`, `CNOFF`: whatever follows
 // a vertex's three coordinates or a face's indices on its line, colours or
 // normals, is ignored), then the vertex, face and edge counts, the vertices

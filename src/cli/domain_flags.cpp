@@ -127,15 +127,9 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
       throw InputError("--robust takes the inside of the --input surfaces together: no " +
                        std::string(a.bounding.empty() ? "--sides" : "--bounding"));
     // One soup: the winding number of every input's triangles together.
-    TriangleSurface soup;
-    for (const auto& path : a.inputs) {
-      const TriangleSurface s = load(path).surface;
-      const uint32_t base = uint32_t(soup.points.size());
-      soup.points.insert(soup.points.end(), s.points.begin(), s.points.end());
-      for (const auto& t : s.triangles)
-        soup.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-      soup.patch.insert(soup.patch.end(), s.patch.begin(), s.patch.end());
-    }
+    std::vector<TriangleSurface> inputs;
+    for (const auto& path : a.inputs) inputs.push_back(load(path).surface);
+    const TriangleSurface soup = join_surfaces(inputs);
     d.domain = make_robust_surface_domain(soup, a.relative_error);
     if (!hybrid) return d;
     std::vector<DomainPart> parts;

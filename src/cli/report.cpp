@@ -88,18 +88,11 @@ void print_summary(const Mesh& mesh, const std::string& output, bool stats, bool
   std::optional<SurfaceDistance> distance;
   double diagonal = 1;
   if (!surfaces.empty() && !mesh.triangles.empty()) {
-    TriangleSurface all;
-    Vec3 lo = surfaces[0].points.empty() ? Vec3{} : surfaces[0].points[0], hi = lo;
-    for (const auto& s : surfaces) {
-      const uint32_t base = uint32_t(all.points.size());
-      for (const Vec3& p : s.points) {
-        all.points.push_back(p);
-        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-      }
-      for (const auto& t : s.triangles)
-        all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-      all.patch.insert(all.patch.end(), s.patch.begin(), s.patch.end());
+    const TriangleSurface all = join_surfaces(surfaces);
+    Vec3 lo = all.points.empty() ? Vec3{} : all.points[0], hi = lo;
+    for (const Vec3& p : all.points) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
     // Corners and centroids only: the report's figure at a third of the
     // default sampling's cost (meshcheck.py --surface samples more).

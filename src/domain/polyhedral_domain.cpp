@@ -391,19 +391,14 @@ void PolyhedralDomain::check_surfaces(const std::vector<PolyhedralSurface>& all,
   // No two surfaces may cross: the self-intersections of their union that
   // pair triangles of two surfaces (points with equal coordinates count as
   // shared, so conforming surfaces that share edges pass).
-  TriangleSurface joined;
-  std::vector<std::pair<int, uint32_t>> origin;  // union triangle -> (surface, triangle)
+  std::vector<TriangleSurface> surfaces;
+  std::vector<std::pair<int, uint32_t>> origin;  // joined triangle -> (surface, triangle)
   for (size_t k = 0; k < all.size(); ++k) {
-    const auto& s = all[k].surface;
-    const uint32_t base = uint32_t(joined.points.size());
-    joined.points.insert(joined.points.end(), s.points.begin(), s.points.end());
-    for (size_t t = 0; t < s.triangles.size(); ++t) {
-      const auto& f = s.triangles[t];
-      joined.triangles.push_back({f[0] + base, f[1] + base, f[2] + base});
+    surfaces.push_back(all[k].surface);
+    for (size_t t = 0; t < all[k].surface.triangles.size(); ++t)
       origin.push_back({int(k), uint32_t(t)});
-    }
   }
-  joined.patch.assign(joined.triangles.size(), 1);
+  const TriangleSurface joined = join_surfaces(surfaces);
   const SurfaceDiagnosis d = diagnose_surface(joined);
   if (d.self_intersections.count == 0) return;
   // Each surface passed on its own: every pair found joins two surfaces.
@@ -498,11 +493,9 @@ void PolyhedralDomain::label_solids(const std::vector<PolyhedralSurface>& surfac
   auto containing_at = [&](const Vec3& p, int except, std::vector<int>& out) {
     std::vector<uint32_t> crossed;
     tree_->x_crossings(p, crossed);
-    std::vector<char> parity(n, 0);
-    for (uint32_t t : crossed) parity[surface_of_[t]] ^= 1;
     out.clear();
-    for (int s = 0; s < n; ++s)
-      if (s != except && closed_[s] && parity[s]) out.push_back(s);
+    toggle_crossed(crossed, out);
+    out.erase(std::remove(out.begin(), out.end(), except), out.end());
   };
   std::vector<size_t> first_triangle(n, SIZE_MAX);
   for (size_t t = triangles_.size(); t-- > 0;) first_triangle[surface_of_[t]] = t;

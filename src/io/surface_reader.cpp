@@ -26,4 +26,16 @@ TriangleSurface read_surface(const std::string& path) {
       " (expected .off, .stl, .obj or .ply)");
 }
 
+TriangleSurface join_surfaces(const std::vector<TriangleSurface>& surfaces) {
+  TriangleSurface all;
+  for (const TriangleSurface& s : surfaces) {
+    const auto base = static_cast<uint32_t>(all.points.size());
+    all.points.insert(all.points.end(), s.points.begin(), s.points.end());
+    for (const auto& t : s.triangles)
+      all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    all.patch.insert(all.patch.end(), s.patch.begin(), s.patch.end());
+  }
+  return all;
+}
+
 }  // namespace tessa

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "mesher/initialize.hpp"
 #include "mesher/mesh_complex.hpp"
@@ -97,31 +99,28 @@ StopReason refine(std::unique_ptr<mesher::MeshComplex>& complex, const MeshCrite
 // of first use by the triangles, then by the curve edges), its curve edges.
 void keep_surface(Mesh& m) {
   std::vector<uint32_t> index(m.vertices.size(), UINT32_MAX);
-  Mesh s;
-  auto use = [&](uint32_t v) {
+  std::vector<uint32_t> kept;  // old ids, in the new order
+  auto use = [&](uint32_t& v) {
     if (index[v] == UINT32_MAX) {
-      index[v] = uint32_t(s.vertices.size());
-      s.vertices.push_back(m.vertices[v]);
-      s.vertex_weight.push_back(m.vertex_weight[v]);
-      s.vertex_dimension.push_back(m.vertex_dimension[v]);
-      s.vertex_index.push_back(m.vertex_index[v]);
+      index[v] = uint32_t(kept.size());
+      kept.push_back(v);
     }
-    return index[v];
+    v = index[v];
   };
-  for (const auto& t : m.triangles) s.triangles.push_back({use(t[0]), use(t[1]), use(t[2])});
-  for (const auto& e : m.edges) s.edges.push_back({use(e[0]), use(e[1])});
-  s.triangle_patch = std::move(m.triangle_patch);
-  s.triangle_sides = std::move(m.triangle_sides);
-  s.edge_curve = std::move(m.edge_curve);
-  m.vertices = std::move(s.vertices);
-  m.vertex_weight = std::move(s.vertex_weight);
-  m.vertex_dimension = std::move(s.vertex_dimension);
-  m.vertex_index = std::move(s.vertex_index);
-  m.triangles = std::move(s.triangles);
-  m.triangle_patch = std::move(s.triangle_patch);
-  m.triangle_sides = std::move(s.triangle_sides);
-  m.edges = std::move(s.edges);
-  m.edge_curve = std::move(s.edge_curve);
+  for (auto& t : m.triangles)
+    for (uint32_t& v : t) use(v);
+  for (auto& e : m.edges)
+    for (uint32_t& v : e) use(v);
+  auto pick = [&](auto& values) {
+    std::remove_reference_t<decltype(values)> out;
+    out.reserve(kept.size());
+    for (uint32_t v : kept) out.push_back(values[v]);
+    values = std::move(out);
+  };
+  pick(m.vertices);
+  pick(m.vertex_weight);
+  pick(m.vertex_dimension);
+  pick(m.vertex_index);
   m.tetrahedra.clear();
   m.tetrahedron_subdomain.clear();
 }

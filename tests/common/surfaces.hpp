@@ -1,6 +1,6 @@
-// Triangle surfaces the tests build (test helper): an icosphere, a torus and a
-// box as TriangleSurface, oriented outwards, and the volume a closed one
-// encloses.
+// Triangle surfaces the tests and benchmarks build (test helper): an
+// icosphere, a torus, a grid-faced cube and a box as TriangleSurface,
+// oriented outwards, and the volume a closed one encloses.
 #pragma once
 
 #include <algorithm>
@@ -75,6 +75,43 @@ inline TriangleSurface torus(int nu, int nv, double R = 1.0, double r = 0.4) {
       // u then v: (cos v, sin v) turns the tube's outward normal ahead.
       s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
       s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  s.patch.assign(s.triangles.size(), 1);
+  return s;
+}
+
+// The unit cube's surface, each face an n x n grid of squares cut in two,
+// outward: every candidate pair of a face is coplanar.
+inline TriangleSurface grid_cube(int n) {
+  TriangleSurface s;
+  std::map<std::array<int, 3>, uint32_t> ids;
+  auto id = [&](std::array<int, 3> g) {
+    const auto [it, fresh] = ids.emplace(g, static_cast<uint32_t>(s.points.size()));
+    if (fresh) s.points.push_back({g[0] / double(n), g[1] / double(n), g[2] / double(n)});
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          auto g = [&](int a, int b) {
+            std::array<int, 3> p{};
+            p[axis] = side * n;
+            p[(axis + 1) % 3] = a;
+            p[(axis + 2) % 3] = b;
+            return id(p);
+          };
+          const uint32_t a = g(i, j), b = g(i + 1, j), c = g(i + 1, j + 1), d = g(i, j + 1);
+          if (side == 1) {
+            s.triangles.push_back({a, b, c});
+            s.triangles.push_back({a, c, d});
+          } else {
+            s.triangles.push_back({a, c, b});
+            s.triangles.push_back({a, d, c});
+          }
+        }
+      }
     }
   }
   s.patch.assign(s.triangles.size(), 1);

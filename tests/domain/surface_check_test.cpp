@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../io/corpus.hpp"
+#include "common/surfaces.hpp"
 #include "geometry/predicates.hpp"
 #include "geometry/triangle_intersection.hpp"
 #include "tessa/error.hpp"
@@ -445,31 +446,9 @@ TEST(SurfaceCheck, MoebiusStripCannotBeOriented) {
   EXPECT_EQ(s.triangles, triangles);
 }
 
-// A torus of 2 nu nv triangles (R = 3, r = 1), outward.
-TriangleSurface torus(int nu, int nv) {
-  TriangleSurface s;
-  for (int i = 0; i < nu; ++i) {
-    const double u = 2 * std::numbers::pi * i / nu;
-    for (int j = 0; j < nv; ++j) {
-      const double v = 2 * std::numbers::pi * j / nv;
-      const double r = 3 + std::cos(v);
-      s.points.push_back({r * std::cos(u), r * std::sin(u), std::sin(v)});
-    }
-  }
-  auto id = [&](int i, int j) { return static_cast<uint32_t>((i % nu) * nv + (j % nv)); };
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  s.patch.assign(s.triangles.size(), 1);
-  return s;
-}
-
 // Correctness at scale (bench/bench_surface_check times the same surface).
 TEST(SurfaceCheck, LargeTorus) {
-  TriangleSurface s = torus(400, 125);  // 100000 triangles
+  TriangleSurface s = test::torus(400, 125, 3.0, 1.0);  // 100000 triangles
   ASSERT_EQ(s.triangles.size(), 100000u);
   SurfaceDiagnosis d = diagnose_surface(s);
   EXPECT_TRUE(d.clean(true)) << describe_faults(d, true);
@@ -489,52 +468,15 @@ TEST(SurfaceCheck, LargeTorus) {
         << p.first << " " << p.second;
   }
 
-  TriangleSurface r = torus(400, 125);
+  TriangleSurface r = test::torus(400, 125, 3.0, 1.0);
   for (auto& t : r.triangles) std::swap(t[1], t[2]);
   const SurfaceRepair rep = repair_surface(r);
   EXPECT_EQ(rep.flipped_triangles, 100000u);
-  EXPECT_EQ(r.triangles, torus(400, 125).triangles);
-}
-
-// The unit cube's surface, each face an n x n grid of squares cut in two,
-// outward: every candidate pair of a face is coplanar.
-TriangleSurface grid_cube(int n) {
-  TriangleSurface s;
-  std::map<std::array<int, 3>, uint32_t> ids;
-  auto id = [&](std::array<int, 3> g) {
-    const auto [it, fresh] = ids.emplace(g, static_cast<uint32_t>(s.points.size()));
-    if (fresh) s.points.push_back({g[0] / double(n), g[1] / double(n), g[2] / double(n)});
-    return it->second;
-  };
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side = 0; side < 2; ++side) {
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          auto g = [&](int a, int b) {
-            std::array<int, 3> p{};
-            p[axis] = side * n;
-            p[(axis + 1) % 3] = a;
-            p[(axis + 2) % 3] = b;
-            return id(p);
-          };
-          const uint32_t a = g(i, j), b = g(i + 1, j), c = g(i + 1, j + 1), d = g(i, j + 1);
-          if (side == 1) {
-            s.triangles.push_back({a, b, c});
-            s.triangles.push_back({a, c, d});
-          } else {
-            s.triangles.push_back({a, c, b});
-            s.triangles.push_back({a, d, c});
-          }
-        }
-      }
-    }
-  }
-  s.patch.assign(s.triangles.size(), 1);
-  return s;
+  EXPECT_EQ(r.triangles, test::torus(400, 125, 3.0, 1.0).triangles);
 }
 
 TEST(SurfaceCheck, FlatFaces) {
-  TriangleSurface s = grid_cube(12);
+  TriangleSurface s = test::grid_cube(12);
   SurfaceDiagnosis d = diagnose_surface(s);
   EXPECT_TRUE(d.clean(true)) << describe_faults(d, true);
   EXPECT_NEAR(d.components[0].signed_volume, 1.0, 1e-12);
@@ -552,7 +494,7 @@ TEST(SurfaceCheck, FlatFaces) {
 // torus crumpled by random moves (many intersections, folds and touching
 // pairs), with a few vertices moved onto others (coincident vertices).
 TEST(SurfaceCheck, SelfIntersectionsMatchBruteForce) {
-  TriangleSurface s = torus(24, 12);
+  TriangleSurface s = test::torus(24, 12, 3.0, 1.0);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> move(-0.4, 0.4);
   for (Vec3& p : s.points) p += Vec3{move(rng), move(rng), move(rng)};
@@ -610,7 +552,7 @@ TEST(SurfaceCheck, SelfIntersectionsMatchBruteForce) {
 }
 
 TEST(SurfaceCheck, RepairIsIdempotent) {
-  TriangleSurface s = torus(30, 10);
+  TriangleSurface s = test::torus(30, 10, 3.0, 1.0);
   for (size_t t = 0; t < s.triangles.size(); t += 7)
     std::swap(s.triangles[t][0], s.triangles[t][1]);
   // Vertex 3 repeated as a new point, used by the first triangle at 3 only.

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/surfaces.hpp"
 #include "geometry/predicates.hpp"
 #include "tessa/error.hpp"
 
@@ -39,39 +40,10 @@ void orient_outward(Soup& s, const Vec3& centre) {
   }
 }
 
-// Icosahedron subdivided `levels` times, vertices pushed to the unit sphere.
+// Icosahedron subdivided `levels` times, vertices on the unit sphere, outward.
 Soup icosphere(int levels) {
-  const double f = (1.0 + std::sqrt(5.0)) / 2.0;
-  Soup s;
-  s.points = {{-1, f, 0},  {1, f, 0},  {-1, -f, 0}, {1, -f, 0}, {0, -1, f},  {0, 1, f},
-              {0, -1, -f}, {0, 1, -f}, {f, 0, -1},  {f, 0, 1},  {-f, 0, -1}, {-f, 0, 1}};
-  s.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (Vec3& p : s.points) p = p / norm(p);
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
-    auto midpoint = [&](uint32_t a, uint32_t b) {
-      const auto key = std::minmax(a, b);
-      const auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      const Vec3 m = s.points[a] + s.points[b];
-      s.points.push_back(m / norm(m));
-      return mid[key] = static_cast<uint32_t>(s.points.size() - 1);
-    };
-    std::vector<Triangle> next;
-    for (const Triangle& t : s.triangles) {
-      const uint32_t a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), c = midpoint(t[2], t[0]);
-      next.push_back({t[0], a, c});
-      next.push_back({t[1], b, a});
-      next.push_back({t[2], c, b});
-      next.push_back({a, b, c});
-    }
-    s.triangles = std::move(next);
-  }
-  orient_outward(s, {0, 0, 0});
-  return s;
+  TriangleSurface s = test::icosphere(levels);
+  return {std::move(s.points), std::move(s.triangles)};
 }
 
 // The cube [-1, 1]^3, each face a 2x2 grid of squares cut into two triangles
