@@ -5,6 +5,7 @@
 #include "tessa/criteria.hpp"
 #include "tessa/domain.hpp"
 #include "tessa/error.hpp"
+#include "tessa/image.hpp"
 #include "tessa/io.hpp"
 #include "tessa/mesh.hpp"
 #include "tessa/options.hpp"

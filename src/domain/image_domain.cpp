@@ -1,0 +1,520 @@
+// The image domain (src/domain/image_domain.hpp) and the two factories of
+// include/tessa/image.hpp.
+#include "domain/image_domain.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "domain/labeled_domain.hpp"
+#include "tessa/error.hpp"
+#include "util/format.hpp"
+
+namespace tessa::domain {
+namespace {
+
+using util::format_point;
+
+// Calls f(T{}) with T the C++ type of the image's words.
+template <class F>
+decltype(auto) with_word_type(ImageWordType type, F&& f) {
+  switch (type) {
+    case ImageWordType::u8:
+      return f(std::uint8_t{});
+    case ImageWordType::i8:
+      return f(std::int8_t{});
+    case ImageWordType::u16:
+      return f(std::uint16_t{});
+    case ImageWordType::i16:
+      return f(std::int16_t{});
+    case ImageWordType::u32:
+      return f(std::uint32_t{});
+    case ImageWordType::i32:
+      return f(std::int32_t{});
+    case ImageWordType::u64:
+      return f(std::uint64_t{});
+    case ImageWordType::i64:
+      return f(std::int64_t{});
+    case ImageWordType::f32:
+      return f(float{});
+    case ImageWordType::f64:
+      return f(double{});
+  }
+  return f(std::uint8_t{});
+}
+
+template <class T>
+T word(const std::byte* data, std::size_t v) {
+  T t;
+  std::memcpy(&t, data + v * sizeof(T), sizeof(T));
+  return t;
+}
+
+std::string voxel_name(const Image& image, std::size_t v) {
+  const auto& d = image.dims();
+  const std::size_t i = v % d[0], j = (v / d[0]) % d[1], k = v / (d[0] * d[1]);
+  return "voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) + ")";
+}
+
+void check_relative_error(double e) {
+  if (!(e > 0) || !std::isfinite(e)) {
+    throw DomainError("image domain: relative error must be positive and finite, not " +
+                      util::format_number(e));
+  }
+}
+
+const Image& checked_image(const std::shared_ptr<const Image>& image) {
+  if (!image || image->empty()) throw DomainError("image domain: the image is empty");
+  const Vec3 s = image->spacing;
+  if (!(s.x > 0 && s.y > 0 && s.z > 0) || !is_finite(s)) {
+    throw DomainError("image domain: voxel size " + format_point(s) +
+                      " must be positive and finite");
+  }
+  if (!is_finite(image->origin)) {
+    throw DomainError("image domain: origin " + format_point(image->origin) + " is not finite");
+  }
+  for (double d : image->direction) {
+    if (!std::isfinite(d)) throw DomainError("image domain: the direction matrix is not finite");
+  }
+  return *image;
+}
+
+}  // namespace
+
+ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const LabeledImageOptions& options)
+    : image_(std::move(image)) {
+  const Image& im = checked_image(image_);
+  check_relative_error(options.relative_error);
+  if (!is_integer(im.word_type())) {
+    throw DomainError(std::string("labeled image: the voxels are ") +
+                      word_type_name(im.word_type()) +
+                      ", labels must be integers (a gray image takes an iso value)");
+  }
+  if (options.outside_label < 0 || options.outside_label > kMaxLabel) {
+    throw DomainError("labeled image: outside label must be in 0..65535, not " +
+                      std::to_string(options.outside_label));
+  }
+  if (options.label_weights &&
+      !(options.label_weights_sigma > 0 && options.label_weights_sigma <= 2)) {
+    throw DomainError("labeled image: label weights sigma must be in (0, 2] voxels, not " +
+                      util::format_number(options.label_weights_sigma));
+  }
+  outside_label_ = options.outside_label;
+  // Every value a label, and at least one voxel inside.
+  const std::size_t n = im.voxel_count();
+  std::size_t inside = 0;
+  int max_label = 0;
+  with_word_type(im.word_type(), [&](auto t) {
+    using T = decltype(t);
+    const std::byte* data = im.data();
+    for (std::size_t v = 0; v < n; ++v) {
+      const T x = word<T>(data, v);
+      bool bad;
+      std::string shown;
+      if constexpr (std::is_signed_v<T>) {
+        bad = x < 0 || static_cast<long long>(x) > kMaxLabel;
+        shown = std::to_string(static_cast<long long>(x));
+      } else {
+        bad = static_cast<unsigned long long>(x) > kMaxLabel;
+        shown = std::to_string(static_cast<unsigned long long>(x));
+      }
+      if (bad) {
+        throw DomainError("labeled image: " + voxel_name(im, v) + " has label " + shown +
+                          ", labels must be in 0..65535");
+      }
+      const int l = static_cast<int>(x);
+      if (l == outside_label_) continue;
+      if (l == 0) {
+        throw DomainError(
+            "labeled image: " + voxel_name(im, v) + " has label 0 while label " +
+            std::to_string(outside_label_) +
+            " is outside (0 is outside to the mesher; choose 0 as the outside label)");
+      }
+      ++inside;
+      max_label = std::max(max_label, l);
+    }
+  });
+  if (inside == 0) {
+    throw DomainError("labeled image: no voxel is inside (every voxel has the outside label " +
+                      std::to_string(outside_label_) + ")");
+  }
+  max_label_ = max_label;
+  set_geometry(options.relative_error);
+  if (options.label_weights) compute_label_weights(options.label_weights_sigma);
+}
+
+ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const GrayImageOptions& options)
+    : image_(std::move(image)), gray_(true) {
+  const Image& im = checked_image(image_);
+  check_relative_error(options.relative_error);
+  if (!std::isfinite(options.iso_value)) {
+    throw DomainError("gray image: iso value must be finite, not " +
+                      util::format_number(options.iso_value));
+  }
+  if (!std::isfinite(options.value_outside)) {
+    throw DomainError("gray image: value outside must be finite, not " +
+                      util::format_number(options.value_outside));
+  }
+  iso_ = options.iso_value;
+  value_outside_ = options.value_outside;
+  inside_above_ = options.inside_above;
+  if (!is_integer(im.word_type())) {
+    const std::size_t n = im.voxel_count();
+    for (std::size_t v = 0; v < n; ++v) {
+      if (!std::isfinite(im.value(v))) {
+        throw DomainError("gray image: " + voxel_name(im, v) + " is " +
+                          util::format_number(im.value(v)) + ", voxel values must be finite");
+      }
+    }
+  }
+  max_label_ = 1;
+  set_geometry(options.relative_error);
+}
+
+void ImageDomain::set_geometry(double relative_error) {
+  const Image& im = *image_;
+  for (int a = 0; a < 3; ++a) n_[a] = static_cast<long>(im.dims()[a]);
+  spacing_ = im.spacing;
+  origin_ = im.origin;
+  for (int i = 0; i < 9; ++i) rot_[i] = im.direction[i];
+  axis_aligned_ = rot_[0] == 1 && rot_[4] == 1 && rot_[8] == 1 && rot_[1] == 0 && rot_[2] == 0 &&
+                  rot_[3] == 0 && rot_[5] == 0 && rot_[6] == 0 && rot_[7] == 0;
+  // The columns must be orthonormal: to_index uses the transpose as inverse.
+  for (int c = 0; c < 3; ++c) {
+    for (int d = 0; d < 3; ++d) {
+      double s = 0;
+      for (int r = 0; r < 3; ++r) s += rot_[3 * r + c] * rot_[3 * r + d];
+      if (std::abs(s - (c == d ? 1.0 : 0.0)) > 1e-6) {
+        throw DomainError("image domain: the direction matrix is not a rotation");
+      }
+    }
+  }
+  Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi = -lo;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 q{c & 1 ? double(n_[0]) : -1.0, c & 2 ? double(n_[1]) : -1.0,
+                 c & 4 ? double(n_[2]) : -1.0};
+    const Vec3 w = to_world(q);
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], w[a]);
+      hi[a] = std::max(hi[a], w[a]);
+    }
+  }
+  bbox_ = {lo, hi};
+  if (!is_finite(lo) || !is_finite(hi))
+    throw DomainError("image domain: the image box is not finite");
+  error_bound_ = relative_error * norm(hi - lo);
+  // Sampling stride: at most kMaxSamplingCells cells per axis and
+  // kMaxImageSamplingPoints points.
+  for (stride_ = 1;; ++stride_) {
+    std::size_t points = 1;
+    bool fits = true;
+    for (int a = 0; a < 3; ++a) {
+      const long cells = (n_[a] + 1 + stride_ - 1) / stride_;
+      fits = fits && cells <= kMaxSamplingCells;
+      points *= static_cast<std::size_t>(cells + 1);
+    }
+    if (fits && points <= kMaxImageSamplingPoints) break;
+  }
+}
+
+Vec3 ImageDomain::to_index(const Vec3& p) const {
+  Vec3 d = p - origin_;
+  if (!axis_aligned_) {
+    const double* r = rot_;
+    d = Vec3{r[0] * d.x + r[3] * d.y + r[6] * d.z, r[1] * d.x + r[4] * d.y + r[7] * d.z,
+             r[2] * d.x + r[5] * d.y + r[8] * d.z};
+  }
+  return {d.x / spacing_.x, d.y / spacing_.y, d.z / spacing_.z};
+}
+
+Vec3 ImageDomain::to_world(const Vec3& q) const {
+  const Vec3 l{q.x * spacing_.x, q.y * spacing_.y, q.z * spacing_.z};
+  if (axis_aligned_) return origin_ + l;
+  const double* r = rot_;
+  return origin_ + Vec3{r[0] * l.x + r[1] * l.y + r[2] * l.z, r[3] * l.x + r[4] * l.y + r[5] * l.z,
+                        r[6] * l.x + r[7] * l.y + r[8] * l.z};
+}
+
+int ImageDomain::voxel_label(std::size_t v) const {
+  const int l = with_word_type(image_->word_type(), [&](auto t) {
+    return static_cast<int>(word<decltype(t)>(image_->data(), v));
+  });
+  return l == outside_label_ ? 0 : l;
+}
+
+template <class T>
+int ImageDomain::labeled_at(const Vec3& q) const {
+  // Base voxel and fractions; outside [-1, n] everything is outside.
+  if (!(q.x > -1 && q.y > -1 && q.z > -1 && q.x < n_[0] && q.y < n_[1] && q.z < n_[2])) return 0;
+  const double fx = std::floor(q.x), fy = std::floor(q.y), fz = std::floor(q.z);
+  const long i0 = static_cast<long>(fx), j0 = static_cast<long>(fy), k0 = static_cast<long>(fz);
+  const double t[3] = {q.x - fx, q.y - fy, q.z - fz};
+  const std::byte* data = image_->data();
+  int labels[8];
+  double w[8];
+  std::size_t voxel[8];
+  bool all_same = true;
+  for (int c = 0; c < 8; ++c) {
+    const long i = i0 + (c & 1), j = j0 + ((c >> 1) & 1), k = k0 + ((c >> 2) & 1);
+    w[c] = (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
+    if (i < 0 || j < 0 || k < 0 || i >= n_[0] || j >= n_[1] || k >= n_[2]) {
+      labels[c] = 0;
+      voxel[c] = SIZE_MAX;
+    } else {
+      voxel[c] = static_cast<std::size_t>(i + n_[0] * (j + n_[1] * k));
+      const int l = static_cast<int>(word<T>(data, voxel[c]));
+      labels[c] = l == outside_label_ ? 0 : l;
+    }
+    all_same = all_same && labels[c] == labels[0];
+  }
+  if (all_same) return labels[0];
+  // The distinct labels and their scores.
+  int distinct[8];
+  double score[8];
+  int m = 0;
+  for (int c = 0; c < 8; ++c) {
+    int s = 0;
+    while (s < m && distinct[s] != labels[c]) ++s;
+    if (s == m) {
+      distinct[m] = labels[c];
+      score[m++] = 0;
+    }
+  }
+  if (weights_.empty()) {
+    for (int c = 0; c < 8; ++c) {
+      for (int s = 0; s < m; ++s) {
+        if (distinct[s] == labels[c]) score[s] += w[c];
+      }
+    }
+  } else {
+    // Each corner gives its own label its blurred indicator b and shares
+    // 1 - b among the other labels present (exact where two labels meet).
+    const double share = 1.0 / (m - 1);
+    for (int c = 0; c < 8; ++c) {
+      const double b = voxel[c] == SIZE_MAX ? 1.0 : weights_[voxel[c]] * (1.0 / 255);
+      for (int s = 0; s < m; ++s) {
+        score[s] += w[c] * (distinct[s] == labels[c] ? b : (1 - b) * share);
+      }
+    }
+  }
+  int best = 0;
+  for (int s = 1; s < m; ++s) {
+    if (score[s] > score[best] || (score[s] == score[best] && distinct[s] < distinct[best])) {
+      best = s;
+    }
+  }
+  return distinct[best];
+}
+
+template <class T>
+int ImageDomain::gray_at(const Vec3& q) const {
+  double v = value_outside_;
+  if (q.x > -1 && q.y > -1 && q.z > -1 && q.x < n_[0] && q.y < n_[1] && q.z < n_[2]) {
+    const double fx = std::floor(q.x), fy = std::floor(q.y), fz = std::floor(q.z);
+    const long i0 = static_cast<long>(fx), j0 = static_cast<long>(fy), k0 = static_cast<long>(fz);
+    const double t[3] = {q.x - fx, q.y - fy, q.z - fz};
+    const std::byte* data = image_->data();
+    v = 0;
+    for (int c = 0; c < 8; ++c) {
+      const long i = i0 + (c & 1), j = j0 + ((c >> 1) & 1), k = k0 + ((c >> 2) & 1);
+      const double w =
+          (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
+      if (w == 0) continue;
+      const double x = i < 0 || j < 0 || k < 0 || i >= n_[0] || j >= n_[1] || k >= n_[2]
+                           ? value_outside_
+                           : static_cast<double>(word<T>(
+                                 data, static_cast<std::size_t>(i + n_[0] * (j + n_[1] * k))));
+      v += w * x;
+    }
+  }
+  return (inside_above_ ? v > iso_ : v < iso_) ? 1 : 0;
+}
+
+int ImageDomain::label_at_index(const Vec3& q) const {
+  return with_word_type(image_->word_type(), [&](auto t) {
+    using T = decltype(t);
+    if (gray_) return gray_at<T>(q);
+    if constexpr (std::is_integral_v<T>) return labeled_at<T>(q);
+    return 0;  // unreachable: labeled images are integer
+  });
+}
+
+int ImageDomain::subdomain(const Vec3& p) const {
+  if (std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z)) {
+    throw DomainError("image domain: subdomain query at a NaN point " + format_point(p));
+  }
+  return label_at_index(to_index(p));
+}
+
+std::optional<SurfacePoint> ImageDomain::intersect(const Vec3& a, const Vec3& b) const {
+  if (!is_finite(a) || !is_finite(b)) {
+    throw DomainError("segment query with a non-finite endpoint " + format_point(a) + " - " +
+                      format_point(b));
+  }
+  Vec3 p = to_index(a), q = to_index(b);
+  const int label_a = label_at_index(p);
+  int label_b = label_at_index(q);
+  if (label_a == label_b) return std::nullopt;
+  // World length of an index-space step: the rotation keeps lengths.
+  auto world_length2 = [&](const Vec3& d) {
+    const Vec3 s{d.x * spacing_.x, d.y * spacing_.y, d.z * spacing_.z};
+    return squared_norm(s);
+  };
+  const double bound2 = error_bound_ * error_bound_;
+  // Invariant: label(p) == label_a != label(q) == label_b.
+  while (world_length2(q - p) >= bound2) {
+    const Vec3 m = 0.5 * (p + q);
+    if (m == p || m == q) break;
+    const int label_m = label_at_index(m);
+    if (label_m == label_a) {
+      p = m;
+    } else {
+      q = m;
+      label_b = label_m;
+    }
+  }
+  return SurfacePoint{to_world(0.5 * (p + q)), patch_index(label_a, label_b)};
+}
+
+std::vector<SurfacePoint> ImageDomain::initial_points(int n, uint64_t /*seed*/) const {
+  // Grid point (i, j, k) is voxel centre (-1 + i s, -1 + j s, -1 + k s): the
+  // first and last layers lie outside the image.
+  SamplingGrid grid;
+  grid.origin = {-1, -1, -1};
+  grid.spacing = {double(stride_), double(stride_), double(stride_)};
+  for (int a = 0; a < 3; ++a) grid.cells[a] = static_cast<int>((n_[a] + 1 + stride_ - 1) / stride_);
+  std::vector<int> labels(grid.point_count());
+  std::size_t g = 0;
+  for (int k = 0; k <= grid.cells[2]; ++k) {
+    const long vk = -1 + static_cast<long>(k) * stride_;
+    for (int j = 0; j <= grid.cells[1]; ++j) {
+      const long vj = -1 + static_cast<long>(j) * stride_;
+      for (int i = 0; i <= grid.cells[0]; ++i, ++g) {
+        const long vi = -1 + static_cast<long>(i) * stride_;
+        const bool in = vi >= 0 && vj >= 0 && vk >= 0 && vi < n_[0] && vj < n_[1] && vk < n_[2];
+        if (!in) {
+          labels[g] = 0;
+        } else if (gray_ || !weights_.empty()) {
+          labels[g] = label_at_index(Vec3{double(vi), double(vj), double(vk)});
+        } else {
+          labels[g] = voxel_label(static_cast<std::size_t>(vi + n_[0] * (vj + n_[1] * vk)));
+        }
+      }
+    }
+  }
+  BoundaryQueries queries;
+  queries.intersect = [this](const Vec3& a, const Vec3& b) {
+    return intersect(to_world(a), to_world(b));
+  };
+  queries.patch = [](int a, int b) { return patch_index(a, b); };
+  queries.tolerance = error_bound_;
+  return sample_grid_boundary(grid, labels, queries, n);
+}
+
+double ImageDomain::sampling_resolution() const {
+  return stride_ * std::max({spacing_.x, spacing_.y, spacing_.z});
+}
+
+std::pair<int, int> ImageDomain::patch_sides(int patch) const {
+  if (gray_) return patch == 1 ? std::pair<int, int>{0, 1} : std::pair<int, int>{0, 0};
+  return patch_labels(patch);
+}
+
+void ImageDomain::compute_label_weights(double sigma) {
+  const std::size_t n = image_->voxel_count();
+  const long nx = n_[0], ny = n_[1], nz = n_[2];
+  const int r = static_cast<int>(std::ceil(2.5 * sigma));
+  std::vector<double> g(2 * r + 1);
+  double gsum = 0;
+  for (int d = -r; d <= r; ++d) gsum += g[d + r] = std::exp(-0.5 * d * d / (sigma * sigma));
+  for (double& x : g) x /= gsum;  // the 3D kernel g(dx) g(dy) g(dz) sums to 1
+  std::vector<int> labels(n);
+  for (std::size_t v = 0; v < n; ++v) labels[v] = voxel_label(v);
+  // Voxels within r (Chebyshev) of a voxel of another label: a 6-neighbour
+  // test, then a box dilation by r along each axis.
+  std::vector<std::uint8_t> near(n, 0);
+  auto at = [&](long i, long j, long k) { return static_cast<std::size_t>(i + nx * (j + ny * k)); };
+  for (long k = 0; k < nz; ++k) {
+    for (long j = 0; j < ny; ++j) {
+      for (long i = 0; i < nx; ++i) {
+        const int l = labels[at(i, j, k)];
+        const bool edge = (i + 1 < nx && labels[at(i + 1, j, k)] != l) ||
+                          (j + 1 < ny && labels[at(i, j + 1, k)] != l) ||
+                          (k + 1 < nz && labels[at(i, j, k + 1)] != l);
+        if (edge) {
+          near[at(i, j, k)] = 1;
+          if (i + 1 < nx && labels[at(i + 1, j, k)] != l) near[at(i + 1, j, k)] = 1;
+          if (j + 1 < ny && labels[at(i, j + 1, k)] != l) near[at(i, j + 1, k)] = 1;
+          if (k + 1 < nz && labels[at(i, j, k + 1)] != l) near[at(i, j, k + 1)] = 1;
+        }
+      }
+    }
+  }
+  const long len[3] = {nx, ny, nz};
+  const long step[3] = {1, nx, nx * ny};
+  std::vector<std::uint8_t> line;
+  for (int a = 0; a < 3; ++a) {
+    // Every line along axis a: a running count of marked voxels in a window of r.
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    line.resize(len[a]);
+    for (long u = 0; u < len[c]; ++u) {
+      for (long t = 0; t < len[b]; ++t) {
+        const long base = u * step[c] + t * step[b];
+        for (long s = 0; s < len[a]; ++s) line[s] = near[base + s * step[a]];
+        long count = 0;
+        for (long s = 0; s < std::min<long>(r, len[a]); ++s) count += line[s];
+        for (long s = 0; s < len[a]; ++s) {
+          if (s + r < len[a]) count += line[s + r];
+          if (s - r - 1 >= 0) count -= line[s - r - 1];
+          near[base + s * step[a]] = count > 0 ? 1 : 0;
+        }
+      }
+    }
+  }
+  // The blurred indicator of each near voxel's own label; voxels beyond the
+  // image repeat the border (so that the image box stays where it is).
+  weights_.assign(n, 255);
+  for (long k = 0; k < nz; ++k) {
+    for (long j = 0; j < ny; ++j) {
+      for (long i = 0; i < nx; ++i) {
+        const std::size_t v = at(i, j, k);
+        if (!near[v]) continue;
+        const int l = labels[v];
+        double sum = 0;
+        for (int dz = -r; dz <= r; ++dz) {
+          const long kk = std::clamp<long>(k + dz, 0, nz - 1);
+          for (int dy = -r; dy <= r; ++dy) {
+            const long jj = std::clamp<long>(j + dy, 0, ny - 1);
+            const double gyz = g[dz + r] * g[dy + r];
+            double row = 0;
+            for (int dx = -r; dx <= r; ++dx) {
+              const long ii = std::clamp<long>(i + dx, 0, nx - 1);
+              if (labels[at(ii, jj, kk)] == l) row += g[dx + r];
+            }
+            sum += gyz * row;
+          }
+        }
+        weights_[v] = static_cast<std::uint8_t>(std::lround(std::clamp(sum, 0.0, 1.0) * 255));
+      }
+    }
+  }
+}
+
+}  // namespace tessa::domain
+
+namespace tessa {
+
+std::unique_ptr<Domain> make_labeled_image_domain(std::shared_ptr<const Image> image,
+                                                  const LabeledImageOptions& options) {
+  return std::make_unique<domain::ImageDomain>(std::move(image), options);
+}
+
+std::unique_ptr<Domain> make_gray_image_domain(std::shared_ptr<const Image> image,
+                                               const GrayImageOptions& options) {
+  return std::make_unique<domain::ImageDomain>(std::move(image), options);
+}
+
+}  // namespace tessa
