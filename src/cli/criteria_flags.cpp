@@ -3,6 +3,9 @@
 #include "criteria_flags.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <map>
+#include <string>
 
 #include "flag_names.hpp"
 #include "tessa/error.hpp"
@@ -29,6 +32,9 @@ void add_criteria_options(CLI::App& cmd, CriteriaArgs& a) {
       ->capture_default_str();
   a.cell_size_flag =
       cmd.add_option(flag_name("cell_size"), a.cell_size, "upper bound on tetrahedron circumradii");
+  cmd.add_option("--cell-size-in", a.cell_size_in,
+                 "LABEL=SIZE: the cell size in subdomain LABEL (other subdomains: --cell-size, "
+                 "else the default); repeatable");
   cmd.add_option(flag_name("cell_min_size"), a.cell_min_size, "never refine smaller cells");
   a.edge_size_flag = cmd.add_option(flag_name("edge_size"), a.edge_size,
                                     "protecting-ball spacing on sharp features");
@@ -58,6 +64,33 @@ MeshCriteria mesh_criteria(const CriteriaArgs& a, const Domain& domain) {
   else if (a.facet_topology != "surface")
     throw InputError(flag_name("facet_topology") + " must be 'surface' or 'same-patch', not '" +
                      a.facet_topology + "'");
+  if (!a.cell_size_in.empty()) {
+    // The other subdomains keep the cell size they would have had (none:
+    // no bound).
+    std::map<int, double> table;
+    for (const std::string& entry : a.cell_size_in) {
+      const size_t eq = entry.find('=');
+      int label = -1;
+      double size = 0;
+      size_t used_label = 0, used_size = 0;
+      try {
+        if (eq != std::string::npos) {
+          label = std::stoi(entry.substr(0, eq), &used_label);
+          size = std::stod(entry.substr(eq + 1), &used_size);
+        }
+      } catch (const std::exception&) {
+        used_label = used_size = 0;
+      }
+      if (eq == std::string::npos || used_label != eq || used_size != entry.size() - eq - 1 ||
+          used_size == 0 || label < 1)
+        throw InputError("--cell-size-in takes LABEL=SIZE with a subdomain label >= 1, not '" +
+                         entry + "'");
+      if (!table.emplace(label, size).second)
+        throw InputError("--cell-size-in gives subdomain " + std::to_string(label) + " two sizes");
+    }
+    const double fallback = c.cell.size.is_constant() ? c.cell.size.constant() : HUGE_VAL;
+    c.cell.size = Sizing::per_index(std::move(table), fallback);
+  }
   c.cell.radius_edge_ratio = a.cell_radius_edge_ratio;
   c.cell.min_size = a.cell_min_size;
   if (given(a.edge_size_flag)) c.edge.size = a.edge_size;

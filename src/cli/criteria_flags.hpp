@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "tessa/criteria.hpp"
 #include "tessa/domain.hpp"
@@ -20,6 +21,7 @@ namespace tessa::cli {
 struct CriteriaArgs {
   double facet_angle = 30, facet_size = 0, facet_distance = 0, facet_min_size = 0;
   std::string facet_topology = "surface";
+  std::vector<std::string> cell_size_in;  // "LABEL=SIZE": a cell size per subdomain
   double cell_radius_edge_ratio = 2, cell_size = 0, cell_min_size = 0, edge_size = 0;
   const CLI::Option *facet_size_flag = nullptr, *facet_distance_flag = nullptr,
                     *cell_size_flag = nullptr, *edge_size_flag = nullptr;

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "tessa/error.hpp"
+#include "tessa/image.hpp"
 #include "tessa/polyhedral.hpp"
 #include "tessa/shapes.hpp"
 #include "tessa/surface.hpp"
@@ -32,10 +33,12 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a) {
   cmd.add_option("--center", a.center, "centre of the bounding sphere: x y z")
       ->expected(3)
       ->group(group);
-  cmd.add_option("--relative-error", a.relative_error,
-                 "surface intersection accuracy, relative to the bounding radius")
-      ->capture_default_str()
-      ->group(group);
+  a.relative_error_flag =
+      cmd.add_option("--relative-error", a.relative_error,
+                     "surface intersection accuracy, relative to the bounding radius (images: "
+                     "to the image box's diagonal)")
+          ->capture_default_str()
+          ->group(group);
   cmd.add_option("--input", a.inputs,
                  "triangle surface (.off, .stl, .obj, .ply); closed ones bound solids "
                  "numbered 1, 2, ... in order, the innermost winning where they nest; repeatable")
@@ -57,6 +60,34 @@ void add_domain_options(CLI::App& cmd, DomainArgs& a) {
                "consistently before meshing, saying what changed (never through a "
                "self-intersection)")
       ->group(group);
+  cmd.add_option(
+         "--image", a.image,
+         "3D image (.inr, .inr.gz, .nii, .nii.gz, .hdr, .mha, .mhd, .nrrd, .nhdr): a "
+         "labeled image, each label a subdomain (0 outside), or with --iso-value a gray one")
+      ->group(group);
+  a.iso_flag = cmd.add_option("--iso-value", a.iso_value,
+                              "the image is gray: the domain is where the trilinear "
+                              "interpolation of its values is above this value")
+                   ->group(group);
+  a.iso_inside_flag =
+      cmd.add_option("--iso-inside", a.iso_inside,
+                     "above | below: which side of --iso-value is inside (default above)")
+          ->group(group);
+  a.value_outside_flag =
+      cmd.add_option("--value-outside", a.value_outside,
+                     "gray image: the value beyond the image's voxels (default 0)")
+          ->group(group);
+  a.outside_label_flag =
+      cmd.add_option("--outside-label", a.outside_label,
+                     "labeled image: the voxel value that is outside (default 0)")
+          ->group(group);
+  cmd.add_flag("--label-weights", a.label_weights,
+               "labeled image: smooth the label boundaries (a Gaussian-blurred indicator per "
+               "label) so that the surfaces show no voxel stairs")
+      ->group(group);
+  a.sigma_flag = cmd.add_option("--label-weights-sigma", a.label_weights_sigma,
+                                "the blur of --label-weights, in voxels, in (0, 2] (default 1)")
+                     ->group(group);
   cmd.add_flag("--robust", a.robust,
                "for open, self-intersecting or non-manifold --input surfaces: the solid is where "
                "their generalized winding number exceeds 1/2, meshed as an implicit surface "
@@ -88,6 +119,55 @@ std::pair<int, int> parse_sides(const std::string& text) {
 }
 
 BuiltDomain build_implicit(const DomainArgs& a);
+
+// The image's domain: labeled, or gray with --iso-value; the flags of the
+// other kind are refused.
+BuiltDomain build_image(const DomainArgs& a) {
+  auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
+  if (!a.inputs.empty() || !a.bounding.empty() || !a.shape.empty() || !a.functions.empty())
+    throw InputError(std::string("--image makes the domain on its own: drop ") +
+                     (!a.inputs.empty()     ? "--input"
+                      : !a.bounding.empty() ? "--bounding"
+                      : !a.shape.empty()    ? "--shape"
+                                            : "--function"));
+  for (const auto& [on, flag] :
+       {std::pair{!a.sign_vectors.empty(), "--sign-vector"}, std::pair{!a.sides.empty(), "--sides"},
+        std::pair{!a.center.empty(), "--center"},
+        std::pair{given(a.radius_flag), "--bounding-radius"}, std::pair{a.robust, "--robust"},
+        std::pair{a.repair, "--repair"}})
+    if (on) throw InputError(std::string(flag) + " has no meaning for an --image");
+  auto image = std::make_shared<Image>(read_image(a.image));
+  BuiltDomain d;
+  const bool gray = given(a.iso_flag);
+  if (gray) {
+    if (given(a.outside_label_flag) || a.label_weights || given(a.sigma_flag))
+      throw InputError(std::string(given(a.outside_label_flag) ? "--outside-label"
+                                   : a.label_weights           ? "--label-weights"
+                                                               : "--label-weights-sigma") +
+                       " is for a labeled image; --iso-value makes it gray");
+    GrayImageOptions o;
+    o.iso_value = a.iso_value;
+    o.value_outside = a.value_outside;
+    o.relative_error = a.relative_error;
+    if (a.iso_inside != "above" && a.iso_inside != "below")
+      throw InputError("--iso-inside must be 'above' or 'below', not '" + a.iso_inside + "'");
+    o.inside_above = a.iso_inside == "above";
+    d.domain = make_gray_image_domain(std::move(image), o);
+    return d;
+  }
+  if (given(a.iso_inside_flag) || given(a.value_outside_flag))
+    throw InputError(std::string(given(a.iso_inside_flag) ? "--iso-inside" : "--value-outside") +
+                     " is for a gray image: give --iso-value");
+  if (given(a.sigma_flag) && !a.label_weights)
+    throw InputError("--label-weights-sigma needs --label-weights");
+  LabeledImageOptions o;
+  o.outside_label = a.outside_label;
+  o.label_weights = a.label_weights;
+  o.label_weights_sigma = a.label_weights_sigma;
+  o.relative_error = a.relative_error;
+  d.domain = make_labeled_image_domain(std::move(image), o);
+  return d;
+}
 
 // The surfaces' domain; with --shape or --function too, the hybrid of the
 // surfaces (first) and the functions, whose subdomains are numbered after
@@ -171,6 +251,12 @@ BuiltDomain build_polyhedral(const DomainArgs& a) {
 }  // namespace
 
 BuiltDomain build_domain(const DomainArgs& a) {
+  if (!a.image.empty()) return build_image(a);
+  auto given = [](const CLI::Option* o) { return o && o->count() > 0; };
+  for (const auto* o :
+       {a.iso_flag, a.iso_inside_flag, a.value_outside_flag, a.outside_label_flag, a.sigma_flag})
+    if (given(o)) throw InputError(o->get_name() + " needs --image");
+  if (a.label_weights) throw InputError("--label-weights needs --image");
   if (!a.inputs.empty() || !a.bounding.empty()) return build_polyhedral(a);
   if (!a.sides.empty()) throw InputError("--sides needs --input surfaces");
   if (a.robust) throw InputError("--robust needs --input surfaces");

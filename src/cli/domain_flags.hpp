@@ -29,6 +29,15 @@ struct DomainArgs {
   std::string bounding;                      // a bounding triangle surface
   std::vector<std::string> sides;            // "a,b" per input: a complex
   bool surface_only = false, robust = false, repair = false;
+  // A 3D image: labeled, or gray with --iso-value.
+  std::string image;
+  double iso_value = 0, value_outside = 0, label_weights_sigma = 1;
+  std::string iso_inside = "above";
+  int outside_label = 0;
+  bool label_weights = false;
+  const CLI::Option *iso_flag = nullptr, *iso_inside_flag = nullptr, *value_outside_flag = nullptr,
+                    *outside_label_flag = nullptr, *sigma_flag = nullptr,
+                    *relative_error_flag = nullptr;
 };
 
 // Adds the domain flags, bound to `a`, to the command (group "Domain").
@@ -45,11 +54,11 @@ struct BuiltDomain {
 // the functions, in the shape's bounding sphere (for functions: radius 2 at
 // the origin) unless --bounding-radius or --center say otherwise; or the
 // polyhedral domain of the --input and --bounding surfaces (a complex with
-// --sides). Throws InputError for both --shape and --function, an unknown
-// shape, a bad expression, a --center that is not three numbers, an
-// unreadable surface, --sides that do not match the inputs, a bounding surface
-// without inputs' flags that make sense; DomainError (from the library) for
-// bad sign vectors, sphere or relative error.
+// --sides); or the labeled image of --image (gray with --iso-value). Throws InputError for both
+// --shape and --function, an unknown shape, a bad expression, a --center that is not three numbers,
+// an unreadable surface, --sides that do not match the inputs, a bounding surface without inputs'
+// flags that make sense; DomainError (from the library) for bad sign vectors, sphere or relative
+// error.
 BuiltDomain build_domain(const DomainArgs& a);
 
 }  // namespace tessa::cli

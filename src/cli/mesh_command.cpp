@@ -89,8 +89,8 @@ int run_mesh(const MeshArgs& a) {
 
 Subcommand add_mesh_command(CLI::App& app) {
   auto a = std::make_shared<MeshArgs>();
-  CLI::App* mesh =
-      app.add_subcommand("mesh", "mesh a built-in shape, implicit functions or triangle surfaces");
+  CLI::App* mesh = app.add_subcommand(
+      "mesh", "mesh a built-in shape, implicit functions, triangle surfaces or a 3D image");
   mesh->footer(
       "Examples:\n"
       "  tessa mesh --shape sphere --facet-size 0.05 --cell-size 0.05 -o sphere.mesh\n"
@@ -100,11 +100,15 @@ Subcommand add_mesh_command(CLI::App& app) {
       "  tessa mesh --shape torus --odt --odt-max-iterations 20 --perturb-time-limit 10 -o t.vtu\n"
       "  tessa mesh --input elephant.off --facet-size 0.05 --facet-distance 0.004 -o e.mesh\n"
       "  tessa mesh --input part.stl --surface-only --facet-size 2 -o part.off\n"
+      "  tessa mesh --image liver.inr.gz --facet-size 6 --facet-distance 4 --cell-size 8 -o "
+      "l.mesh\n"
+      "  tessa mesh --image skull.inr --iso-value 2.9 --facet-size 6 --facet-distance 2 -o s.vtu\n"
       "Without any size, distance or cell size, facet and cell sizes default to the bounding\n"
       "radius / 20 and the facet distance to radius / 200.\n"
       "The domain is where the function is negative; with several functions a sign vector\n"
       "('-' where function i is negative) names each subdomain. Closed --input surfaces bound\n"
-      "solids numbered 1, 2, ... (docs/surfaces.md). The output format follows\n"
+      "solids numbered 1, 2, ... (docs/surfaces.md); an --image's labels are its subdomains\n"
+      "(docs/images.md). The output format follows\n"
       "the extension: .mesh (medit), .vtu, .msh (Gmsh 4.1), .off (boundary surface).\n"
       "After refinement the sliver perturber and the sliver exuder run unless --no-perturb,\n"
       "--no-exude or --no-optimize; --odt and --lloyd add a smoother before them. With both\n"
