@@ -426,75 +426,87 @@ std::pair<int, int> ImageDomain::patch_sides(int patch) const {
 void ImageDomain::compute_label_weights(double sigma) {
   const std::size_t n = image_->voxel_count();
   const long nx = n_[0], ny = n_[1], nz = n_[2];
+  const std::size_t plane = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   const int r = static_cast<int>(std::ceil(2.5 * sigma));
   std::vector<double> g(2 * r + 1);
   double gsum = 0;
   for (int d = -r; d <= r; ++d) gsum += g[d + r] = std::exp(-0.5 * d * d / (sigma * sigma));
   for (double& x : g) x /= gsum;  // the 3D kernel g(dx) g(dy) g(dz) sums to 1
-  std::vector<int> labels(n);
-  for (std::size_t v = 0; v < n; ++v) labels[v] = voxel_label(v);
-  // Voxels within r (Chebyshev) of a voxel of another label: a 6-neighbour
-  // test, then a box dilation by r along each axis.
-  std::vector<std::uint8_t> near(n, 0);
-  auto at = [&](long i, long j, long k) { return static_cast<std::size_t>(i + nx * (j + ny * k)); };
-  for (long k = 0; k < nz; ++k) {
+  std::vector<std::uint16_t> labels(n);
+  with_word_type(image_->word_type(), [&](auto t) {
+    using T = decltype(t);
+    const std::byte* data = image_->data();
+    for (std::size_t v = 0; v < n; ++v) {
+      const int l = static_cast<int>(word<T>(data, v));
+      labels[v] = static_cast<std::uint16_t>(l == outside_label_ ? 0 : l);
+    }
+  });
+  // The weights matter only at the corners of cells whose corners have
+  // different labels (subdomain() answers from the labels alone in the
+  // others), i.e. voxels with a voxel of another label among their 26
+  // neighbours: a voxel whose +x, +y or +z neighbour differs marks both,
+  // then a dilation by one voxel along each axis.
+  std::vector<std::uint8_t> near(n, 0), spread(n);
+  for (long k = 0, v = 0; k < nz; ++k) {
     for (long j = 0; j < ny; ++j) {
+      for (long i = 0; i < nx; ++i, ++v) {
+        const std::uint16_t l = labels[v];
+        if (i + 1 < nx && labels[v + 1] != l) near[v] = near[v + 1] = 1;
+        if (j + 1 < ny && labels[v + nx] != l) near[v] = near[v + nx] = 1;
+        if (k + 1 < nz && labels[v + plane] != l) near[v] = near[v + plane] = 1;
+      }
+    }
+  }
+  // Dilations: spread = near OR its two neighbours along the axis.
+  for (long k = 0, v = 0; k < nz; ++k) {
+    for (long j = 0; j < ny; ++j, v += nx) {
+      const std::uint8_t* in = near.data() + v;
+      std::uint8_t* out = spread.data() + v;
       for (long i = 0; i < nx; ++i) {
-        const int l = labels[at(i, j, k)];
-        const bool edge = (i + 1 < nx && labels[at(i + 1, j, k)] != l) ||
-                          (j + 1 < ny && labels[at(i, j + 1, k)] != l) ||
-                          (k + 1 < nz && labels[at(i, j, k + 1)] != l);
-        if (edge) {
-          near[at(i, j, k)] = 1;
-          if (i + 1 < nx && labels[at(i + 1, j, k)] != l) near[at(i + 1, j, k)] = 1;
-          if (j + 1 < ny && labels[at(i, j + 1, k)] != l) near[at(i, j + 1, k)] = 1;
-          if (k + 1 < nz && labels[at(i, j, k + 1)] != l) near[at(i, j, k + 1)] = 1;
-        }
+        out[i] = in[i] | (i > 0 ? in[i - 1] : 0) | (i + 1 < nx ? in[i + 1] : 0);
       }
     }
   }
-  const long len[3] = {nx, ny, nz};
-  const long step[3] = {1, nx, nx * ny};
-  std::vector<std::uint8_t> line;
-  for (int a = 0; a < 3; ++a) {
-    // Every line along axis a: a running count of marked voxels in a window of r.
-    const int b = (a + 1) % 3, c = (a + 2) % 3;
-    line.resize(len[a]);
-    for (long u = 0; u < len[c]; ++u) {
-      for (long t = 0; t < len[b]; ++t) {
-        const long base = u * step[c] + t * step[b];
-        for (long s = 0; s < len[a]; ++s) line[s] = near[base + s * step[a]];
-        long count = 0;
-        for (long s = 0; s < std::min<long>(r, len[a]); ++s) count += line[s];
-        for (long s = 0; s < len[a]; ++s) {
-          if (s + r < len[a]) count += line[s + r];
-          if (s - r - 1 >= 0) count -= line[s - r - 1];
-          near[base + s * step[a]] = count > 0 ? 1 : 0;
-        }
+  near.swap(spread);
+  for (int a = 1; a < 3; ++a) {
+    const std::size_t step = a == 1 ? static_cast<std::size_t>(nx) : plane;
+    for (long k = 0, v = 0; k < nz; ++k) {
+      for (long j = 0; j < ny; ++j, v += nx) {
+        const long s = a == 1 ? j : k;
+        const long len = a == 1 ? ny : nz;
+        const std::uint8_t* in = near.data() + v;
+        const std::uint8_t* before = s > 0 ? in - step : in;
+        const std::uint8_t* after = s + 1 < len ? in + step : in;
+        std::uint8_t* out = spread.data() + v;
+        for (long i = 0; i < nx; ++i) out[i] = in[i] | before[i] | after[i];
       }
     }
+    near.swap(spread);
   }
+  std::vector<std::uint8_t>().swap(spread);
   // The blurred indicator of each near voxel's own label; voxels beyond the
   // image repeat the border (so that the image box stays where it is).
   weights_.assign(n, 255);
+  auto at = [&](long i, long j, long k) { return static_cast<std::size_t>(i + nx * (j + ny * k)); };
+  std::vector<long> xs(2 * r + 1), ys(2 * r + 1), zs(2 * r + 1);
   for (long k = 0; k < nz; ++k) {
+    for (int d = -r; d <= r; ++d) zs[d + r] = std::clamp<long>(k + d, 0, nz - 1);
     for (long j = 0; j < ny; ++j) {
+      for (int d = -r; d <= r; ++d) ys[d + r] = std::clamp<long>(j + d, 0, ny - 1);
       for (long i = 0; i < nx; ++i) {
         const std::size_t v = at(i, j, k);
         if (!near[v]) continue;
-        const int l = labels[v];
+        for (int d = -r; d <= r; ++d) xs[d + r] = std::clamp<long>(i + d, 0, nx - 1);
+        const std::uint16_t l = labels[v];
         double sum = 0;
-        for (int dz = -r; dz <= r; ++dz) {
-          const long kk = std::clamp<long>(k + dz, 0, nz - 1);
-          for (int dy = -r; dy <= r; ++dy) {
-            const long jj = std::clamp<long>(j + dy, 0, ny - 1);
-            const double gyz = g[dz + r] * g[dy + r];
-            double row = 0;
-            for (int dx = -r; dx <= r; ++dx) {
-              const long ii = std::clamp<long>(i + dx, 0, nx - 1);
-              if (labels[at(ii, jj, kk)] == l) row += g[dx + r];
+        for (int dz = 0; dz <= 2 * r; ++dz) {
+          for (int dy = 0; dy <= 2 * r; ++dy) {
+            const std::uint16_t* row = labels.data() + at(0, ys[dy], zs[dz]);
+            double line = 0;
+            for (int dx = 0; dx <= 2 * r; ++dx) {
+              if (row[xs[dx]] == l) line += g[dx];
             }
-            sum += gyz * row;
+            sum += g[dz] * g[dy] * line;
           }
         }
         weights_[v] = static_cast<std::uint8_t>(std::lround(std::clamp(sum, 0.0, 1.0) * 255));
