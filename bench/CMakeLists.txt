@@ -56,3 +56,33 @@ cgal_bench(bench_cgal_mesh_optimize)
 # run_mesh_polyhedral.sh runs both.
 tessa_bench(bench_mesh_polyhedral)
 cgal_bench(bench_cgal_mesh_polyhedral)
+
+# Image-domain meshing (the manual's "3D Images" section): Tessa's
+# make_labeled_image_domain / make_gray_image_domain and CGAL's
+# Labeled_mesh_domain_3 image domains on the same .inr file (CGAL's liver and
+# skull, scripts/cgal-data.sh, and the synthetic abdomen of bench_make_image)
+# and criteria, refinement and default optimization timed apart
+# (bench_image.hpp); run_mesh_image.sh runs both.
+tessa_bench(bench_make_image)
+tessa_bench(bench_mesh_image)
+# Until the image readers (src/io) and domains (src/domain) are in the
+# library, the two Tessa programs would not link: leave them out of `all`
+# (building them by name still fails at the link) rather than break the build.
+get_target_property(_tessa_sources tessa SOURCES)
+list(FILTER _tessa_sources INCLUDE REGEX "image[^/]*\\.cpp$")
+if(NOT _tessa_sources)
+  message(STATUS "No image sources in the Tessa library yet: bench_make_image and "
+                 "bench_mesh_image are not in `all`")
+  set_target_properties(bench_make_image bench_mesh_image PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
+cgal_bench(bench_cgal_mesh_image)
+# CGAL::Image_3 is CGAL's ImageIO (zlib for .inr.gz).
+if(TARGET bench_cgal_mesh_image)
+  find_package(CGAL QUIET COMPONENTS ImageIO)
+  if(TARGET CGAL::CGAL_ImageIO)
+    target_link_libraries(bench_cgal_mesh_image PRIVATE CGAL::CGAL_ImageIO)
+  else()
+    message(STATUS "CGAL ImageIO not found: bench_cgal_mesh_image not built")
+    set_target_properties(bench_cgal_mesh_image PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
+endif()
