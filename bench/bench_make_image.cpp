@@ -117,7 +117,12 @@ int main(int argc, char** argv) {
   const char* prog = argv[0];
   std::string out;
   uint64_t seed = 1;
-  std::array<size_t, 3> dims{512, 512, 172};
+  // The 512 x 512 x 172 volume of 0.78 x 0.78 x 1.6 mm voxels. Other dims
+  // keep its extent: spacing = nominal * (nominal dims / dims), exactly the
+  // nominal spacing at the nominal dims.
+  const V3 nominal_spacing{0.78, 0.78, 1.6};
+  const std::array<size_t, 3> nominal_dims{512, 512, 172};
+  std::array<size_t, 3> dims = nominal_dims;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc && a != "--help" && a != "-h") usage(prog, a + " needs a value");
@@ -144,9 +149,6 @@ int main(int argc, char** argv) {
   }
   if (out.empty()) usage(prog, "--out is required");
 
-  // The extent of the 512 x 512 x 172 volume of 0.78 x 0.78 x 1.6 mm voxels,
-  // whatever the voxel count.
-  const V3 extent{512 * 0.78, 512 * 0.78, 172 * 1.6};
   tessa_bench::SplitMix64 rng(seed * 0x2545F4914F6CDD1Dull + 17);
   std::vector<Ellipsoid> ellipsoids;  // in order of priority, lowest first
   ellipsoids.push_back(make_ellipsoid(rng, 1, {0, 10, 0}, {165, 120, 160}));
@@ -165,8 +167,9 @@ int main(int argc, char** argv) {
   try {
     const auto t0 = std::chrono::steady_clock::now();
     tessa::Image image(dims, tessa::ImageWordType::u8);
-    const V3 spacing{extent[0] / double(dims[0]), extent[1] / double(dims[1]),
-                     extent[2] / double(dims[2])};
+    V3 spacing{};
+    for (int a = 0; a < 3; ++a)
+      spacing[a] = nominal_spacing[a] * (double(nominal_dims[a]) / double(dims[a]));
     image.spacing = {spacing[0], spacing[1], spacing[2]};
     // Shapes are placed about the centre of the volume.
     V3 centre{};
