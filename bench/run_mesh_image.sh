@@ -108,18 +108,22 @@ trap 'rm -rf "$work_dir"' EXIT
 # The synthetic image, written once (about 45 MB) when a case needs it.
 synthetic=${BENCH_SYNTHETIC:-}
 need_synthetic=0
+skipped=0
 for c in "${cases[@]}"; do [[ "$c" == synth* ]] && need_synthetic=1; done
 if ((need_synthetic)) && [[ -z "$synthetic" ]]; then
-  if [[ ! -x "$make_bin" ]]; then
-    echo "run_mesh_image.sh: $make_bin not built and no BENCH_SYNTHETIC: cannot run the synth cases" >&2
-    exit 2
-  fi
   synthetic="$work_dir/synthetic.inr"
   echo "writing the synthetic image ..." >&2
-  "$make_bin" --out "$synthetic" >&2 || exit 2
+  if [[ ! -x "$make_bin" ]] || ! "$make_bin" --out "$synthetic" >&2; then
+    # The other cases still run; the exit status says something was left out.
+    echo "run_mesh_image.sh: no synthetic image ($make_bin not built or failed; set BENCH_SYNTHETIC): skipping the synth cases" >&2
+    kept=()
+    for c in "${cases[@]}"; do [[ "$c" == synth* ]] || kept+=("$c"); done
+    cases=("${kept[@]}")
+    skipped=1
+  fi
 fi
 
-status=0
+status=$skipped
 results=()   # one key=value line per run
 checked=()   # case:lib:mesh of the meshes written for meshcheck
 for c in "${cases[@]}"; do
