@@ -136,30 +136,30 @@ BuiltDomain build_image(const DomainArgs& a) {
         std::pair{given(a.radius_flag), "--bounding-radius"}, std::pair{a.robust, "--robust"},
         std::pair{a.repair, "--repair"}})
     if (on) throw InputError(std::string(flag) + " has no meaning for an --image");
+  const bool gray = given(a.iso_flag);
+  if (gray && (given(a.outside_label_flag) || a.label_weights || given(a.sigma_flag)))
+    throw InputError(std::string(given(a.outside_label_flag) ? "--outside-label"
+                                 : a.label_weights           ? "--label-weights"
+                                                             : "--label-weights-sigma") +
+                     " is for a labeled image; --iso-value makes it gray");
+  if (!gray && (given(a.iso_inside_flag) || given(a.value_outside_flag)))
+    throw InputError(std::string(given(a.iso_inside_flag) ? "--iso-inside" : "--value-outside") +
+                     " is for a gray image: give --iso-value");
+  if (!gray && given(a.sigma_flag) && !a.label_weights)
+    throw InputError("--label-weights-sigma needs --label-weights");
+  if (gray && a.iso_inside != "above" && a.iso_inside != "below")
+    throw InputError("--iso-inside must be 'above' or 'below', not '" + a.iso_inside + "'");
   auto image = std::make_shared<Image>(read_image(a.image));
   BuiltDomain d;
-  const bool gray = given(a.iso_flag);
   if (gray) {
-    if (given(a.outside_label_flag) || a.label_weights || given(a.sigma_flag))
-      throw InputError(std::string(given(a.outside_label_flag) ? "--outside-label"
-                                   : a.label_weights           ? "--label-weights"
-                                                               : "--label-weights-sigma") +
-                       " is for a labeled image; --iso-value makes it gray");
     GrayImageOptions o;
     o.iso_value = a.iso_value;
     o.value_outside = a.value_outside;
     o.relative_error = a.relative_error;
-    if (a.iso_inside != "above" && a.iso_inside != "below")
-      throw InputError("--iso-inside must be 'above' or 'below', not '" + a.iso_inside + "'");
     o.inside_above = a.iso_inside == "above";
     d.domain = make_gray_image_domain(std::move(image), o);
     return d;
   }
-  if (given(a.iso_inside_flag) || given(a.value_outside_flag))
-    throw InputError(std::string(given(a.iso_inside_flag) ? "--iso-inside" : "--value-outside") +
-                     " is for a gray image: give --iso-value");
-  if (given(a.sigma_flag) && !a.label_weights)
-    throw InputError("--label-weights-sigma needs --label-weights");
   LabeledImageOptions o;
   o.outside_label = a.outside_label;
   o.label_weights = a.label_weights;
