@@ -52,8 +52,11 @@ struct StageTimes {
 struct RefinementStats {
   size_t initial_points = 0;         // boundary (or input) points offered at initialization
   size_t initial_points_merged = 0;  // ... of them not inserted: duplicates, or hidden by weights
-  size_t facet_centres = 0;          // surface centres of bad facets inserted
-  size_t cell_centres = 0;           // circumcentres of bad cells inserted
+  // Of initial_points, those MeshOptions::initial_points gave (the rest are
+  // the domain's sample, inserted only when these span no tetrahedron).
+  size_t user_initial_points = 0;
+  size_t facet_centres = 0;  // surface centres of bad facets inserted
+  size_t cell_centres = 0;   // circumcentres of bad cells inserted
   // Cell centres refused because they encroach facets of the complex (the
   // facets are refined first), and those inserted all the same after three
   // refusals at one version of the cell (the facets could not be refined).

@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
+
+#include "tessa/vec3.hpp"
 
 namespace tessa {
 
@@ -86,6 +89,24 @@ struct OptimizeOptions {
 // negative). Return false to cancel (the run stops with StopReason::cancelled).
 using ProgressCallback = std::function<bool(const char* stage, size_t vertices, double fraction)>;
 
+// A point the caller puts in the mesh before refinement (CGAL's
+// initial_points): inserted where it is given, as a vertex of `dimension`
+// with `index` (as Mesh::vertex_dimension and vertex_index):
+// - 2, a surface vertex: index is its patch, one the domain has
+//   (Domain::patch_sides). Index 0 asks the domain: the patch of the nearest
+//   crossing along the six axis directions within a reach of 1e-3 of the
+//   domain box's diagonal (or the domain's sampling resolution when larger);
+//   none there is an error. The point is not moved onto the surface.
+// - 3, a volume vertex: index is its subdomain, the one the domain gives the
+//   point; 0 asks the domain. A point outside the domain is an error.
+// - 0 and 1, corners and curve points: only for a domain with sharp features
+//   (the features issue: none has them yet), so refused today.
+struct InitialPoint {
+  Vec3 point;
+  int dimension = 2;
+  int index = 0;
+};
+
 struct MeshOptions {
   uint64_t seed = 1;
   Manifold manifold = Manifold::non_manifold;
@@ -111,6 +132,18 @@ struct MeshOptions {
   // surfaces may then be open (a polyhedral domain of open surfaces has no
   // volume at all). An empty result is a DomainError as for volumes.
   bool surface_only = false;
+  // Points inserted first (InitialPoint), for parts of the domain that its
+  // own sample misses (a component smaller than its sampling resolution).
+  // The domain's sample (Domain::initial_points) is inserted too only when
+  // these points alone span no tetrahedron (fewer than four, or all
+  // coplanar): given four points off a plane, they are the whole start, and
+  // a boundary component with none of them may then be missed. Checked
+  // before any work: CriteriaError with field "initial_points", whose problem
+  // starts "point I at (x, y, z):" (I counts from 0) for a non-finite
+  // coordinate, a point outside the domain's bbox, a dimension out of 0..3,
+  // an index the domain does not have, a dimension 0 or 1. make_mesh only:
+  // refine_mesh starts from the mesh's vertices and refuses them.
+  std::vector<InitialPoint> initial_points;
 };
 
 }  // namespace tessa

@@ -15,7 +15,8 @@
 namespace tessa {
 
 // Meshes the domain, in named stages (each timed in mesh.times): check the
-// criteria and options, initialize (points on every boundary component),
+// criteria and options, initialize (options.initial_points, and the domain's
+// points on every boundary component unless those span a tetrahedron),
 // protect (sharp features: none yet), refine (Delaunay refinement of facets
 // and cells until the criteria hold or a bound of the options stops it),
 // optimize (as the options ask), extract. Throws CriteriaError for
@@ -28,7 +29,8 @@ Mesh make_mesh(const Domain& domain, const MeshCriteria& criteria, const MeshOpt
 // ask; no protection stage. The mesh's vertex weights (from an earlier
 // exudation) are set back to 0 first, so that the criteria are measured on
 // the Delaunay triangulation of its vertices (mesh.refinement.weights_reset
-// counts them); the optimization stage exudes again.
+// counts them); the optimization stage exudes again. options.initial_points
+// must be empty (CriteriaError): the run starts from the mesh's vertices.
 void refine_mesh(Mesh& mesh, const Domain& domain, const MeshCriteria& criteria,
                  const MeshOptions& options = {});
 
@@ -58,7 +60,8 @@ void optimize_mesh(Mesh& mesh, const Domain& domain, const OptimizeOptions& opti
 // of the domain (an edge criterion needs sharp features) and the options.
 // Both throw CriteriaError naming the field ("facet_size",
 // "odt.convergence", ...) for a non-positive or NaN size, a bound or a
-// parameter out of its range, and return warnings (facet angle over 30
+// parameter out of its range, a bad initial point (InitialPoint: field
+// "initial_points"), and return warnings (facet angle over 30
 // degrees, radius-edge ratio under 2: termination is no longer guaranteed;
 // no criterion at all).
 // check_optimize_options: the parameters of the optimizers that `options`

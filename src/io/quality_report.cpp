@@ -281,6 +281,7 @@ std::string stats_json(const Mesh& mesh, const SurfaceDistance* distance, double
       .number("total_seconds", mesh.times.total)
       .count_object("refinement", {{"initial_points", r.initial_points},
                                    {"initial_points_merged", r.initial_points_merged},
+                                   {"user_initial_points", r.user_initial_points},
                                    {"facet_centres", r.facet_centres},
                                    {"cell_centres", r.cell_centres},
                                    {"encroachment_refusals", r.encroachment_refusals},

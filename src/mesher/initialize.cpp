@@ -30,45 +30,71 @@ std::string cells_of(const Domain& domain) {
 
 }  // namespace
 
-void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats) {
+void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats,
+                            std::span<const InitialPoint> given) {
   const Domain& domain = complex.domain();
-  std::vector<SurfacePoint> pts = domain.initial_points(kInitialPoints, seed);
-  const std::string cell = cells_of(domain);
-  if (pts.empty())
-    throw DomainError(
-        "the domain is empty: no boundary point was found in its bounding box (check the "
-        "function's sign: it must be negative inside)" +
-        (cell.empty() ? std::string()
-                      : ", or all its parts are smaller than the sampling grid's cells of " + cell +
-                            " (a smaller bounding sphere resolves them)"));
   Triangulation& tri = complex.mutable_triangulation();
   triangulation::Context ctx;
+  // The caller's points, then the sample's: one bulk insertion.
+  std::vector<SurfacePoint> pts;
   const auto insert_all = [&] {
     std::vector<Vec3> xyz;
-    xyz.reserve(pts.size());
+    xyz.reserve(given.size() + pts.size());
+    for (const auto& g : given) xyz.push_back(g.point);
     for (const auto& s : pts) xyz.push_back(s.point);
     return tri.insert_bulk(ctx, xyz, {}, seed);
   };
-  auto ids = insert_all();
-  if (tri.dimension() < 3) {
+  const auto restart = [&] {
     tri.clear();
     ctx.reset();
+  };
+  std::vector<VertexId> ids;
+  if (!given.empty()) ids = insert_all();
+  const std::string cell = cells_of(domain);
+  if (tri.dimension() < 3) {
+    restart();
+    pts = domain.initial_points(kInitialPoints, seed);
+    if (pts.empty() && given.empty())
+      throw DomainError(
+          "the domain is empty: no boundary point was found in its bounding box (check the "
+          "function's sign: it must be negative inside)" +
+          (cell.empty() ? std::string()
+                        : ", or all its parts are smaller than the sampling grid's cells of " +
+                              cell + " (a smaller bounding sphere resolves them)"));
+    ids = insert_all();
+  }
+  if (tri.dimension() < 3) {
+    restart();
     pts = domain.initial_points(kAllPoints, seed);
     ids = insert_all();
   }
-  if (tri.dimension() < 3)
+  if (tri.dimension() < 3) {
+    const std::string resolution =
+        cell.empty() ? std::string("the domain is smaller than its sampling resolves")
+                     : "the domain is hardly larger than the sampling grid's cells of " + cell +
+                           " (a smaller bounding sphere resolves it)";
+    if (!given.empty())
+      throw DomainError(
+          "the " + std::to_string(given.size()) + " initial points given and the domain's " +
+          std::to_string(pts.size()) +
+          " boundary points span no tetrahedron (give four points off a plane): " + resolution);
     throw DomainError("the domain's boundary was found at only " + std::to_string(pts.size()) +
                       (pts.size() == 1  ? " point: "
                        : pts.size() < 4 ? " points: "
                                         : " points, all coplanar: ") +
-                      (cell.empty()
-                           ? std::string("the domain is smaller than its sampling resolves")
-                           : "the domain is hardly larger than the sampling grid's cells of " +
-                                 cell + " (a smaller bounding sphere resolves it)"));
-  stats.initial_points += pts.size();
-  stats.initial_points_merged += pts.size() - tri.number_of_vertices();
-  for (size_t i = 0; i < ids.size(); ++i)
-    if (ids[i] != kNoVertex) complex.set_vertex(ids[i], 2, pts[i].patch);
+                      resolution);
+  }
+  const size_t offered = given.size() + pts.size();
+  stats.initial_points += offered;
+  stats.user_initial_points += given.size();
+  stats.initial_points_merged += offered - tri.number_of_vertices();
+  // The sample's first, so that a caller's point at a sample point keeps
+  // the caller's dimension and index.
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (const VertexId v = ids[given.size() + i]; v != kNoVertex)
+      complex.set_vertex(v, 2, pts[i].patch);
+  for (size_t i = 0; i < given.size(); ++i)
+    if (ids[i] != kNoVertex) complex.set_vertex(ids[i], given[i].dimension, given[i].index);
   complex.rebuild();
 }
 

@@ -4,19 +4,26 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "mesher/mesh_complex.hpp"
 #include "tessa/mesh.hpp"
+#include "tessa/options.hpp"
 
 namespace tessa::mesher {
 
-// Inserts the domain's initial boundary points (surface vertices on their
-// patch) and computes the complex. When they span no tetrahedron, asks for
-// every point the domain's sample has. Throws DomainError, quoting the
-// domain's sampling resolution, when the domain yields no point (empty, or
-// smaller than its sampling) or only coplanar ones.
-void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats);
+// Inserts the caller's points (MeshOptions::initial_points, checked, every
+// index set: pipeline::check_initial_points) with their dimension and index;
+// when they span no tetrahedron (none given, fewer than four, coplanar),
+// inserts them again together with the domain's initial boundary points
+// (surface vertices on their patch), and when those span none either, with
+// every point the domain's sample has. Then computes the complex. Throws
+// DomainError, quoting the domain's sampling resolution, when there is no
+// point at all (no caller's point, and the domain empty or smaller than its
+// sampling) or only coplanar ones.
+void initialize_from_domain(MeshComplex& complex, uint64_t seed, RefinementStats& stats,
+                            std::span<const InitialPoint> given = {});
 
 // How an existing mesh's weights are taken: kept (the optimizers resume a
 // mesh as it is), or reset to 0 (refinement: its criteria are those of the

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <utility>
 
 #include "tessa/error.hpp"
 #include "tessa/tessa.hpp"
@@ -41,7 +43,90 @@ void sliver_bound(double v, const std::string& field) {
   if (!(v >= 0 && v < 90)) fail(field, "in [0, 90) degrees", util::format_number(v));
 }
 
+// The patch of the crossing nearest p along the six axis directions, the
+// shortest reach first (a point on a small component sees its own surface
+// before a segment spans the component and, ends alike, sees none); 0 for
+// none within the longest reach.
+int nearest_patch(const Domain& domain, const Vec3& p) {
+  const Bbox box = domain.bbox();
+  const double diagonal = norm(box.max - box.min);
+  const double longest =
+      std::max({domain.sampling_resolution(), 16 * domain.error_bound(), 1e-3 * diagonal});
+  for (double reach = longest / 256; reach <= longest * 1.001; reach *= 4) {
+    int patch = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (int axis = 0; axis < 3; ++axis) {
+      for (const double side : {-1.0, 1.0}) {
+        Vec3 q = p;
+        q[axis] += side * reach;
+        const auto hit = domain.intersect(p, q);
+        if (hit && squared_distance(hit->point, p) < best) {
+          best = squared_distance(hit->point, p);
+          patch = hit->patch;
+        }
+      }
+    }
+    if (patch > 0) return patch;
+  }
+  return 0;
+}
+
 }  // namespace
+
+std::vector<InitialPoint> check_initial_points(const MeshOptions& o, const Domain& domain,
+                                               bool refining) {
+  if (o.initial_points.empty()) return {};
+  if (refining)
+    throw CriteriaError("initial_points",
+                        "has no effect on refine_mesh: it continues from the mesh's vertices "
+                        "(give them to make_mesh)");
+  const Bbox box = domain.bbox();
+  std::vector<InitialPoint> out = o.initial_points;
+  for (size_t i = 0; i < out.size(); ++i) {
+    InitialPoint& ip = out[i];
+    const auto bad = [&](const std::string& what) {
+      throw CriteriaError("initial_points", "point " + std::to_string(i) + " at " +
+                                                util::format_point(ip.point) + ": " + what);
+    };
+    const Vec3 p = ip.point;
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)))
+      bad("its coordinates must be finite");
+    for (int k = 0; k < 3; ++k)
+      if (p[k] < box.min[k] || p[k] > box.max[k])
+        bad("it is outside the domain's bounding box " + util::format_point(box.min) + " - " +
+            util::format_point(box.max));
+    if (ip.dimension < 0 || ip.dimension > 3)
+      bad("dimension " + std::to_string(ip.dimension) + " is not 0, 1, 2 or 3");
+    if (ip.index < 0) bad("index " + std::to_string(ip.index) + " is negative");
+    if (ip.dimension < 2) {
+      if (domain.features().empty())
+        bad("dimension " + std::to_string(ip.dimension) + " (a " +
+            (ip.dimension == 0 ? "corner" : "curve point") +
+            ") needs sharp features, and the domain has none");
+      // Features are refused by the protect stage until the features issue:
+      // the curve or corner index is not checked against them before that.
+      bad("dimension " + std::to_string(ip.dimension) +
+          " needs the protection of sharp features, which is not built yet");
+    }
+    if (ip.dimension == 3) {
+      const int label = domain.subdomain(p);
+      if (label == 0) bad("a volume point (dimension 3) must be inside the domain");
+      if (ip.index != 0 && ip.index != label)
+        bad("index " + std::to_string(ip.index) + " is not the subdomain there (" +
+            std::to_string(label) + ")");
+      ip.index = label;
+      continue;
+    }
+    if (ip.index == 0) {
+      ip.index = nearest_patch(domain, p);
+      if (ip.index == 0)
+        bad("no surface of the domain is near it to take the patch from (give the index)");
+    } else if (domain.patch_sides(ip.index) == std::pair{0, 0}) {
+      bad("index " + std::to_string(ip.index) + " is no surface patch of the domain");
+    }
+  }
+  return out;
+}
 
 std::vector<std::string> check_criteria(const MeshCriteria& c) {
   std::vector<std::string> warnings;
@@ -129,6 +214,7 @@ std::vector<std::string> check_run(const Domain& domain, const MeshCriteria& cri
   auto warnings = pipeline::check_criteria(criteria);
   pipeline::check_criteria_for(criteria, domain);
   pipeline::check_options(options);
+  pipeline::check_initial_points(options, domain, /*refining=*/false);
   return warnings;
 }
 

@@ -26,5 +26,10 @@ void check_exuder(const ExuderOptions& options);
 void check_optimize(const OptimizeOptions& options);
 // The run's bounds and the enabled optimizers.
 void check_options(const MeshOptions& options);
+// MeshOptions::initial_points against the domain (the rules and messages of
+// InitialPoint): returns them with every index 0 replaced by the domain's
+// answer. `refining`: refine_mesh, which takes none.
+std::vector<InitialPoint> check_initial_points(const MeshOptions& options, const Domain& domain,
+                                               bool refining);
 
 }  // namespace tessa::pipeline

@@ -133,6 +133,8 @@ Mesh run(const Domain& domain, const MeshCriteria& asked, const MeshOptions& opt
   pipeline::check_criteria(criteria);
   pipeline::check_criteria_for(criteria, domain);
   pipeline::check_options(options);
+  const std::vector<InitialPoint> given =
+      pipeline::check_initial_points(options, domain, /*refining=*/start != nullptr);
 
   auto complex = std::make_unique<mesher::MeshComplex>(domain);
   RefinementStats stats;
@@ -142,7 +144,7 @@ Mesh run(const Domain& domain, const MeshCriteria& asked, const MeshOptions& opt
       mesher::initialize_from_mesh(*complex, *start, options.seed, mesher::InputWeights::reset,
                                    "refine_mesh", stats);
     else
-      mesher::initialize_from_domain(*complex, options.seed, stats);
+      mesher::initialize_from_domain(*complex, options.seed, stats, given);
   });
   timed(times.protect, [&] { protect(*complex); });
   StopReason why = StopReason::done;
