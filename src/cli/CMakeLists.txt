@@ -10,6 +10,7 @@ add_executable(tessa_cli
   criteria_flags.cpp
   optimizer_flags.cpp
   flag_names.cpp
+  initial_points_file.cpp
   report.cpp)
 set_target_properties(tessa_cli PROPERTIES OUTPUT_NAME tessa RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(tessa_cli PRIVATE tessa)

@@ -30,6 +30,7 @@ constexpr FlagName kFlagNames[] = {
     {"seed", "--seed"},
     {"max_vertices", "--max-vertices"},
     {"time_limit", "--time-limit"},
+    {"initial_points", "--initial-points"},
     // OptimizeOptions, as optimizer.field.
     {"odt.time_limit", "--odt-time-limit"},
     {"odt.max_iteration_number", "--odt-max-iterations"},

@@ -9,6 +9,7 @@
 #include "criteria_flags.hpp"
 #include "domain_flags.hpp"
 #include "flag_names.hpp"
+#include "initial_points_file.hpp"
 #include "optimizer_flags.hpp"
 #include "report.hpp"
 #include "tessa/tessa.hpp"
@@ -27,6 +28,7 @@ struct MeshArgs {
   size_t max_vertices = 0;
   double time_limit = 0;
   std::string output = "out.mesh";
+  std::string initial_points;  // a file of points
   bool stats = false, list_shapes = false, validate = false;
 };
 
@@ -71,8 +73,18 @@ int run_mesh(const MeshArgs& a) {
   o.validate = a.validate;
   o.manifold = manifold_option(a.manifold);
   o.progress = terminal_progress();
+  InitialPointsFile points;
+  if (!a.initial_points.empty()) {
+    points = read_initial_points(a.initial_points);
+    o.initial_points = points.points;
+  }
   // Everything the library would refuse, refused before the work starts.
-  print_warnings(check_run(*dom.domain, c, o));
+  try {
+    print_warnings(check_run(*dom.domain, c, o));
+  } catch (const CriteriaError& e) {
+    if (points.path.empty()) throw;
+    rethrow_in_file_terms(e, points);
+  }
 
   Mesh mesh = make_mesh(*dom.domain, c, o);
   clear_terminal_progress();
@@ -124,6 +136,11 @@ Subcommand add_mesh_command(CLI::App& app) {
   mesh->add_option(flag_name("max_vertices"), a->max_vertices,
                    "stop refining at this many vertices");
   mesh->add_option(flag_name("time_limit"), a->time_limit, "stop refining after this many seconds");
+  mesh->add_option(flag_name("initial_points"), a->initial_points,
+                   "file of points inserted before refinement, one a line: x y z [dimension "
+                   "[index]] (dimension 2: surface, the default; 3: volume; index 0: the "
+                   "domain's); the domain's own sample is added only when they span no "
+                   "tetrahedron");
   mesh->add_option("-o,--output", a->output, "output file; format from the extension")
       ->capture_default_str();
   mesh->add_flag("--stats", a->stats, "print a JSON quality report on stdout");
