@@ -470,6 +470,48 @@ def test_surfaces(tmp):
     check(abs(r.get("volume", 8) - 8) < 1.0, "--robust: volume %r, want about 8" % r.get("volume"))
 
 
+# A unit ball and a speck of radius 0.015 between the sampling grid's points:
+# the domain's sample misses the speck; a point on it in --initial-points
+# makes it meshed (the sample comes in too: one point spans no tetrahedron).
+BALL_AND_SPECK = ("min(sqrt(x^2+y^2+z^2)-1,"
+                  "sqrt((x-1.515625)^2+(y-0.015625)^2+(z-0.015625)^2)-0.015)")
+
+
+def test_initial_points(tmp):
+    points = os.path.join(tmp, "points.txt")
+    with open(points, "w") as f:
+        f.write("# on the speck, a surface point (dimension 2), patch from the domain\n"
+                "1.530625 0.015625 0.015625\n\n"
+                "0.1 0.2 0.3 3   # a volume point, subdomain from the domain\n")
+    out = os.path.join(tmp, "speck.mesh")
+    base = ["mesh", "--function", BALL_AND_SPECK, "--relative-error", "1e-4",
+            "--facet-distance", "0.002", "--no-optimize", "--stats", "-o", out]
+    args = base + ["--initial-points", points]
+    with_points = json_stats(run(args), "--initial-points")
+    without = json_stats(run(base), "no --initial-points")
+    r = with_points.get("refinement", {})
+    check(r.get("user_initial_points") == 2,
+          "--initial-points: user_initial_points %r, want 2" % r.get("user_initial_points"))
+    check(r.get("initial_points", 0) > 2, "--initial-points: the sample was not added: %r" % r)
+    check(without.get("refinement", {}).get("user_initial_points") == 0,
+          "no --initial-points: user_initial_points is not 0")
+    # The speck's tetrahedra come in with the point on it.
+    check(with_points.get("tetrahedra", 0) > without.get("tetrahedra", 0),
+          "--initial-points: %r tetrahedra, not more than %r without" %
+          (with_points.get("tetrahedra"), without.get("tetrahedra")))
+    # A point the domain refuses: the file and the line, in one line.
+    bad = os.path.join(tmp, "outside.txt")
+    with open(bad, "w") as f:
+        f.write("1 0 0\n1.5 0 0 3\n")
+    p = check_one_error_line(["mesh", "--initial-points", bad, "-o", out + "2"])
+    want = ("tessa: --initial-points '%s': line 2: a volume point (dimension 3) must be "
+            "inside the domain" % bad)
+    check(p.stderr.strip() == want, "--initial-points outside: %r, want %r" % (p.stderr, want))
+    check(not os.path.exists(out + "2"), "--initial-points outside: wrote the output")
+    p = run(["mesh", "--help"])
+    check("--initial-points" in p.stdout, "mesh --help lacks --initial-points")
+
+
 NEEDS_OPTIMIZERS = [test_readme_main_job, test_mesh_optimizers_stats, test_optimize_end_to_end]
 
 
@@ -482,6 +524,7 @@ with tempfile.TemporaryDirectory() as tmp:
     test_bad_input_corpus(tmp)
     test_help()
     test_surfaces(tmp)
+    test_initial_points(tmp)
     for test in NEEDS_OPTIMIZERS:
         test(tmp)
 
