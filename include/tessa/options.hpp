@@ -94,9 +94,11 @@ using ProgressCallback = std::function<bool(const char* stage, size_t vertices, 
 // with `index` (as Mesh::vertex_dimension and vertex_index):
 // - 2, a surface vertex: index is its patch, one the domain has
 //   (Domain::patch_sides). Index 0 asks the domain: the patch of the nearest
-//   crossing along the six axis directions within a reach of 1e-3 of the
-//   domain box's diagonal (or the domain's sampling resolution when larger);
-//   none there is an error. The point is not moved onto the surface.
+//   crossing along the six axis directions from the point, within the
+//   largest of the domain's sampling resolution, 16 times its error bound
+//   and 1e-3 of its box's diagonal; none there is an error (a point that
+//   far from every surface is no surface point). The point is not moved
+//   onto the surface: give it on the surface.
 // - 3, a volume vertex: index is its subdomain, the one the domain gives the
 //   point; 0 asks the domain. A point outside the domain is an error.
 // - 0 and 1, corners and curve points: only for a domain with sharp features
