@@ -2,7 +2,7 @@
 # Installs what Tessa needs to build and test, from Debian 12's packages only.
 # Usage: bash scripts/install-deps.sh [--bench]   (--bench adds what the CGAL benchmarks need)
 set -euo pipefail
-pkgs=(cmake g++ make libgtest-dev libgmp-dev clang-format libmuparser-dev python3-meshio python3-numpy libcli11-dev)
+pkgs=(cmake g++ make libgtest-dev libgmp-dev clang-format libmuparser-dev python3-meshio python3-numpy libcli11-dev zlib1g-dev libnifti2-dev)
 # The readers' fuzz targets (scripts/run-fuzz.sh): clang, and the runtimes of
 # -fsanitize=fuzzer,address,undefined (only recommended by clang, so named).
 pkgs+=(clang libclang-rt-14-dev)

@@ -17,6 +17,10 @@
 
 namespace tessa {
 
+namespace io {
+struct ImageBuilder;  // the readers' access to the voxel buffer (src/io)
+}
+
 // The word type of the voxels, as stored.
 enum class ImageWordType : std::uint8_t { u8, i8, u16, i16, u32, i32, u64, i64, f32, f64 };
 
@@ -77,6 +81,7 @@ class Image {
   std::array<double, 9> direction{1, 0, 0, 0, 1, 0, 0, 0, 1};
 
  private:
+  friend struct io::ImageBuilder;
   std::array<std::size_t, 3> dims_{0, 0, 0};
   ImageWordType type_ = ImageWordType::u8;
   std::vector<std::byte> data_;
