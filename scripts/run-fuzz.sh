@@ -13,8 +13,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-fuzz}
 seconds=${TESSA_FUZZ_SECONDS:-60}
-# The surface target covers four readers (OFF, STL, OBJ, PLY) in its one slot.
-readers=(medit surface)
+# The surface target covers four readers (OFF, STL, OBJ, PLY) in its one slot, the image
+# target the four image formats.
+readers=(medit surface image)
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DTESSA_FUZZ=ON -DTESSA_BUILD_TESTS=OFF -DTESSA_BUILD_EXAMPLES=OFF -DTESSA_BUILD_BENCH=OFF > /dev/null

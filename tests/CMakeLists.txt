@@ -17,6 +17,17 @@ foreach(layer geometry triangulation domain mesher optimize pipeline io)
   endif()
 endforeach()
 
+# The image tests write NIfTI headers and zlib streams by hand, and read the
+# CGAL images (liver.inr.gz, ...) when TESSA_DATA_DIR holds them.
+if(TARGET test_io)
+  find_package(ZLIB REQUIRED)
+  target_include_directories(test_io PRIVATE ${NIFTI_INCLUDE_DIR})
+  target_link_libraries(test_io PRIVATE ZLIB::ZLIB)
+  if(TESSA_DATA_DIR)
+    target_compile_definitions(test_io PRIVATE TESSA_DATA_DIR="${TESSA_DATA_DIR}")
+  endif()
+endif()
+
 # What the tessa command (and the Python module) builds on, through the public
 # headers only: linked, like the command, to `tessa` and not `tessa_internal`.
 file(GLOB TESTS_cli CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -114,5 +114,7 @@ std::optional<long long> parse_integer(std::string_view s);
 // "1 2 3" (whitespace or commas between): exactly n numbers, or nothing.
 std::optional<std::array<double, 9>> parse_numbers(std::string_view s, std::size_t n);
 std::string format_number(double v);
+// A header value as messages quote it: io::quoted, but spaces kept as they are.
+std::string value_quoted(std::string_view value);
 
 }  // namespace tessa::io

@@ -23,7 +23,7 @@ std::size_t dimension(const ImageSource& src, const std::map<std::string, std::s
   const auto it = keys.find(key);
   if (it == keys.end()) image_fail(src, "missing key " + key);
   const auto v = parse_integer(it->second);
-  if (!v) image_fail(src, "malformed " + key + " " + io::quoted(it->second));
+  if (!v) image_fail(src, "malformed " + key + " " + value_quoted(it->second));
   if (*v < 1) image_fail(src, "bad " + key + " " + std::to_string(*v) + " (must be at least 1)");
   return std::size_t(*v);
 }
@@ -33,7 +33,7 @@ double number(const ImageSource& src, const std::map<std::string, std::string>& 
   const auto it = keys.find(key);
   if (it == keys.end()) return fallback;
   const auto v = parse_double(it->second);
-  if (!v) image_fail(src, "malformed " + key + " " + io::quoted(it->second));
+  if (!v) image_fail(src, "malformed " + key + " " + value_quoted(it->second));
   return *v;
 }
 
@@ -46,7 +46,8 @@ ImageLayout parse_header(const ImageSource& src, std::string_view header) {
     header.remove_prefix(eol == std::string_view::npos ? header.size() : eol + 1);
     if (line.empty() || line[0] == '#') continue;
     const std::size_t eq = line.find('=');
-    if (eq == std::string_view::npos) image_fail(src, "malformed header line " + io::quoted(line));
+    if (eq == std::string_view::npos)
+      image_fail(src, "malformed header line " + value_quoted(line));
     keys[std::string(trim(line.substr(0, eq)))] = std::string(trim(line.substr(eq + 1)));
   }
   ImageLayout layout;
@@ -63,7 +64,7 @@ ImageLayout parse_header(const ImageSource& src, std::string_view header) {
   const std::size_t bits_at = ps.find(" bits");
   const auto bits = parse_integer(ps.substr(0, bits_at));
   if (bits_at == std::string_view::npos || trim(ps.substr(bits_at)) != "bits" || !bits) {
-    image_fail(src, "malformed PIXSIZE " + io::quoted(ps) + " (expected 'N bits')");
+    image_fail(src, "malformed PIXSIZE " + value_quoted(ps) + " (expected 'N bits')");
   }
   const std::string t = lower(type->second);
   bool ok = true;
@@ -83,12 +84,12 @@ ImageLayout parse_header(const ImageSource& src, std::string_view header) {
     layout.type = *bits == 32 ? ImageWordType::f32 : ImageWordType::f64;
     ok = *bits == 32 || *bits == 64;
   } else {
-    image_fail(src, "unsupported TYPE " + io::quoted(type->second) +
+    image_fail(src, "unsupported TYPE " + value_quoted(type->second) +
                         " (expected 'unsigned fixed', 'signed fixed' or 'float')");
   }
   if (!ok) {
-    image_fail(src,
-               "unsupported PIXSIZE " + io::quoted(ps) + " for TYPE " + io::quoted(type->second));
+    image_fail(
+        src, "unsupported PIXSIZE " + value_quoted(ps) + " for TYPE " + value_quoted(type->second));
   }
   if (const auto cpu = keys.find("CPU"); cpu != keys.end()) {
     const std::string c = lower(cpu->second);
@@ -97,7 +98,7 @@ ImageLayout parse_header(const ImageSource& src, std::string_view header) {
     } else if (c == "sun" || c == "sgi") {
       layout.big_endian = true;
     } else {
-      image_fail(src, "unsupported CPU " + io::quoted(cpu->second) +
+      image_fail(src, "unsupported CPU " + value_quoted(cpu->second) +
                           " (expected decm, alpha, pc, sun or sgi)");
     }
   }
@@ -111,7 +112,7 @@ ImageLayout parse_header(const ImageSource& src, std::string_view header) {
 
 void check_magic(const ImageSource& src, std::string_view head) {
   if (head.substr(0, kMagic.size()) != kMagic) {
-    image_fail(src, "bad magic " + io::quoted(head.substr(0, kMagic.size())) + " (expected '" +
+    image_fail(src, "bad magic " + value_quoted(head.substr(0, kMagic.size())) + " (expected '" +
                         std::string(kMagic) + "')");
   }
 }

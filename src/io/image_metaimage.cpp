@@ -37,7 +37,7 @@ bool flag(const ImageSource& src, const Keys& keys, std::initializer_list<const 
   const std::string l = lower(*v);
   if (l == "true" || l == "1") return true;
   if (l == "false" || l == "0") return false;
-  image_fail(src, "malformed " + which + " " + io::quoted(*v) + " (expected True or False)");
+  image_fail(src, "malformed " + which + " " + value_quoted(*v) + " (expected True or False)");
 }
 
 Vec3 vector(const ImageSource& src, const Keys& keys, std::initializer_list<const char*> names,
@@ -46,7 +46,7 @@ Vec3 vector(const ImageSource& src, const Keys& keys, std::initializer_list<cons
   const std::string* v = find(keys, names, &which);
   if (!v) return fallback;
   const auto n = parse_numbers(*v, 3);
-  if (!n) image_fail(src, "malformed " + which + " " + io::quoted(*v) + " (expected 3 numbers)");
+  if (!n) image_fail(src, "malformed " + which + " " + value_quoted(*v) + " (expected 3 numbers)");
   return {(*n)[0], (*n)[1], (*n)[2]};
 }
 
@@ -59,7 +59,7 @@ ImageWordType element_type(const ImageSource& src, const std::string& name) {
       {"MET_ULONG_LONG", ImageWordType::u64}, {"MET_LONG_LONG", ImageWordType::i64},
       {"MET_FLOAT", ImageWordType::f32},      {"MET_DOUBLE", ImageWordType::f64}};
   const auto it = kTypes.find(name);
-  if (it == kTypes.end()) image_fail(src, "unsupported ElementType " + io::quoted(name));
+  if (it == kTypes.end()) image_fail(src, "unsupported ElementType " + value_quoted(name));
   return it->second;
 }
 
@@ -80,11 +80,11 @@ Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
     const std::size_t eq = line.find('=');
     if (eq == std::string_view::npos || trim(line.substr(0, eq)).empty()) {
       if (line_number == 1) {
-        image_fail(src, "bad magic: line 1 is " + io::quoted(line) +
+        image_fail(src, "bad magic: line 1 is " + value_quoted(line) +
                             " (expected a MetaImage 'Key = Value' line)");
       }
       image_fail(src, "line " + std::to_string(line_number) + ": malformed header line " +
-                          io::quoted(line));
+                          value_quoted(line));
     }
     const std::string key = lower(trim(line.substr(0, eq)));
     const std::string value(trim(line.substr(eq + 1)));
@@ -97,30 +97,31 @@ Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
   if (!found) image_fail(src, "missing key ElementDataFile");
 
   if (const std::string* t = find(keys, {"ObjectType"}); t && lower(*t) != "image") {
-    image_fail(src, "unsupported ObjectType " + io::quoted(*t) + " (expected Image)");
+    image_fail(src, "unsupported ObjectType " + value_quoted(*t) + " (expected Image)");
   }
   const std::string* ndims = find(keys, {"NDims"});
   if (!ndims) image_fail(src, "missing key NDims");
   if (parse_integer(*ndims) != 3) {
-    image_fail(src, "NDims " + io::quoted(*ndims) + ": only 3D images are read (NDims 3)");
+    image_fail(src, "NDims " + value_quoted(*ndims) + ": only 3D images are read (NDims 3)");
   }
   ImageLayout layout;
   const std::string* dims = find(keys, {"DimSize"});
   if (!dims) image_fail(src, "missing key DimSize");
   {
     const auto n = parse_numbers(*dims, 3);
-    if (!n) image_fail(src, "malformed DimSize " + io::quoted(*dims) + " (expected 3 integers)");
+    if (!n) image_fail(src, "malformed DimSize " + value_quoted(*dims) + " (expected 3 integers)");
     for (int i = 0; i < 3; ++i) {
       const double d = (*n)[i];
       if (!(d == std::floor(d)) || d < 0 || d > 1e15) {
-        image_fail(src, "malformed DimSize " + io::quoted(*dims) + " (expected 3 integers)");
+        image_fail(src, "malformed DimSize " + value_quoted(*dims) + " (expected 3 integers)");
       }
-      if (d < 1) image_fail(src, "bad DimSize " + io::quoted(*dims) + " (each must be at least 1)");
+      if (d < 1)
+        image_fail(src, "bad DimSize " + value_quoted(*dims) + " (each must be at least 1)");
       layout.dims[i] = std::size_t(d);
     }
   }
   if (const std::string* c = find(keys, {"ElementNumberOfChannels"}); c && parse_integer(*c) != 1) {
-    image_fail(src, "ElementNumberOfChannels " + io::quoted(*c) +
+    image_fail(src, "ElementNumberOfChannels " + value_quoted(*c) +
                         ": only scalar images are read (ElementNumberOfChannels 1)");
   }
   const std::string* type = find(keys, {"ElementType"});
@@ -136,7 +137,8 @@ Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
   std::string which;
   if (const std::string* m = find(keys, {"TransformMatrix", "Rotation", "Orientation"}, &which)) {
     const auto n = parse_numbers(*m, 9);
-    if (!n) image_fail(src, "malformed " + which + " " + io::quoted(*m) + " (expected 9 numbers)");
+    if (!n)
+      image_fail(src, "malformed " + which + " " + value_quoted(*m) + " (expected 9 numbers)");
     // Axis c is the file's numbers 3c, 3c + 1, 3c + 2: column c.
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) layout.direction[3 * r + c] = (*n)[3 * c + r];
@@ -150,7 +152,7 @@ Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
   const std::string l = lower(data_file);
   if (l != "local") {
     if (l == "list" || data_file.find('%') != std::string::npos || data_file.empty()) {
-      image_fail(src, "unsupported ElementDataFile " + io::quoted(data_file) +
+      image_fail(src, "unsupported ElementDataFile " + value_quoted(data_file) +
                           " (expected LOCAL or one file name)");
     }
     file_bytes = read_data_file(src, data_file, "ElementDataFile");
@@ -159,7 +161,7 @@ Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
   if (compressed) {
     if (const std::string* s = find(keys, {"CompressedDataSize"})) {
       const auto n = parse_integer(*s);
-      if (!n || *n < 0) image_fail(src, "malformed CompressedDataSize " + io::quoted(*s));
+      if (!n || *n < 0) image_fail(src, "malformed CompressedDataSize " + value_quoted(*s));
       if (std::size_t(*n) > data.size()) {
         image_fail(src, "CompressedDataSize " + std::to_string(*n) + " is more than the " +
                             std::to_string(data.size()) + " bytes of data");
@@ -171,7 +173,7 @@ Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
   }
   if (const std::string* h = find(keys, {"HeaderSize"})) {
     const auto n = parse_integer(*h);
-    if (!n || *n < -1) image_fail(src, "malformed HeaderSize " + io::quoted(*h));
+    if (!n || *n < -1) image_fail(src, "malformed HeaderSize " + value_quoted(*h));
     if (*n == -1) {
       // The voxels are the data's last bytes.
       const std::size_t need =

@@ -120,7 +120,7 @@ Header decode_header(const ImageSource& src, std::string_view b, bool swap, bool
                                    : std::string("n+2\0\r\n\032\n", 8);
   if (h.magic != expected) {
     image_fail(src,
-               "bad magic " + io::quoted(h.magic) + " (expected " + io::quoted(expected) + ")");
+               "bad magic " + value_quoted(h.magic) + " (expected " + value_quoted(expected) + ")");
   }
   if (pair && h.version != 1) image_fail(src, "a NIfTI-2 header in a .hdr/.img pair");
   return h;

@@ -59,7 +59,7 @@ ImageWordType nrrd_type(const ImageSource& src, const std::string& value) {
       {"float", ImageWordType::f32},
       {"double", ImageWordType::f64}};
   const auto it = kTypes.find(lower(value));
-  if (it == kTypes.end()) image_fail(src, "unsupported type " + io::quoted(value));
+  if (it == kTypes.end()) image_fail(src, "unsupported type " + value_quoted(value));
   return it->second;
 }
 
@@ -80,7 +80,7 @@ std::optional<Vec3> take_vector(std::string_view& s) {
 Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
   const std::string_view magic = bytes.substr(0, 8);
   if (magic.size() < 8 || magic.substr(0, 7) != "NRRD000" || magic[7] < '1' || magic[7] > '9') {
-    image_fail(src, "bad magic " + io::quoted(magic) + " (expected 'NRRD0001' to 'NRRD0005')");
+    image_fail(src, "bad magic " + value_quoted(magic) + " (expected 'NRRD0001' to 'NRRD0005')");
   }
   std::map<std::string, std::string> fields;
   std::string_view rest = bytes;
@@ -103,7 +103,7 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
     if (kv != std::string_view::npos && (colon == std::string_view::npos || kv < colon)) continue;
     if (colon == std::string_view::npos) {
       image_fail(src, "line " + std::to_string(line_number) + ": malformed field " +
-                          io::quoted(line) + " (expected 'field: value')");
+                          value_quoted(line) + " (expected 'field: value')");
     }
     std::string key = lower(trim(line.substr(0, colon)));
     if (key == "datafile") key = "data file";
@@ -128,33 +128,33 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
   const std::string& dimension = required("dimension");
   if (parse_integer(dimension) != 3) {
     image_fail(src,
-               "dimension " + io::quoted(dimension) + ": only 3D images are read (dimension 3)");
+               "dimension " + value_quoted(dimension) + ": only 3D images are read (dimension 3)");
   }
   if (const std::string* sd = field("space dimension"); sd && parse_integer(*sd) != 3) {
-    image_fail(src, "space dimension " + io::quoted(*sd) + " (expected 3)");
+    image_fail(src, "space dimension " + value_quoted(*sd) + " (expected 3)");
   }
   const std::string& sizes = required("sizes");
   {
     const auto n = parse_numbers(sizes, 3);
-    if (!n) image_fail(src, "malformed sizes " + io::quoted(sizes) + " (expected 3 integers)");
+    if (!n) image_fail(src, "malformed sizes " + value_quoted(sizes) + " (expected 3 integers)");
     for (int i = 0; i < 3; ++i) {
       const double d = (*n)[i];
       if (!(d == std::floor(d)) || d < 0 || d > 1e15) {
-        image_fail(src, "malformed sizes " + io::quoted(sizes) + " (expected 3 integers)");
+        image_fail(src, "malformed sizes " + value_quoted(sizes) + " (expected 3 integers)");
       }
-      if (d < 1) image_fail(src, "bad sizes " + io::quoted(sizes) + " (each must be at least 1)");
+      if (d < 1) image_fail(src, "bad sizes " + value_quoted(sizes) + " (each must be at least 1)");
       layout.dims[i] = std::size_t(d);
     }
   }
   const std::string encoding = lower(required("encoding"));
   const bool gzip = encoding == "gzip" || encoding == "gz";
   if (!gzip && encoding != "raw") {
-    image_fail(src, "unsupported encoding " + io::quoted(encoding) + " (expected raw or gzip)");
+    image_fail(src, "unsupported encoding " + value_quoted(encoding) + " (expected raw or gzip)");
   }
   if (word_size(layout.type) > 1) {
     const std::string endian = lower(required("endian"));
     if (endian != "little" && endian != "big") {
-      image_fail(src, "malformed endian " + io::quoted(endian) + " (expected little or big)");
+      image_fail(src, "malformed endian " + value_quoted(endian) + " (expected little or big)");
     }
     layout.big_endian = endian == "big";
   }
@@ -163,7 +163,7 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
     for (int c = 0; c < 3; ++c) {
       const auto v = take_vector(s);
       if (!v) {
-        image_fail(src, "malformed space directions " + io::quoted(*d) +
+        image_fail(src, "malformed space directions " + value_quoted(*d) +
                             " (expected 3 vectors '(x,y,z)')");
       }
       const double n = norm(*v);
@@ -173,19 +173,19 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
       layout.direction[6 + c] = v->z;
     }
     if (!trim(s).empty()) {
-      image_fail(
-          src, "malformed space directions " + io::quoted(*d) + " (expected 3 vectors '(x,y,z)')");
+      image_fail(src, "malformed space directions " + value_quoted(*d) +
+                          " (expected 3 vectors '(x,y,z)')");
     }
   } else if (const std::string* sp = field("spacings")) {
     const auto n = parse_numbers(*sp, 3);
-    if (!n) image_fail(src, "malformed spacings " + io::quoted(*sp) + " (expected 3 numbers)");
+    if (!n) image_fail(src, "malformed spacings " + value_quoted(*sp) + " (expected 3 numbers)");
     layout.spacing = {(*n)[0], (*n)[1], (*n)[2]};
   }
   if (const std::string* o = field("space origin")) {
     std::string_view s = *o;
     const auto v = take_vector(s);
     if (!v || !trim(s).empty()) {
-      image_fail(src, "malformed space origin " + io::quoted(*o) + " (expected '(x,y,z)')");
+      image_fail(src, "malformed space origin " + value_quoted(*o) + " (expected '(x,y,z)')");
     }
     layout.origin = *v;
   }
@@ -195,7 +195,7 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
   std::string_view data = rest;
   if (const std::string* file = field("data file")) {
     if (file->find(' ') != std::string::npos && file->find('%') != std::string::npos) {
-      image_fail(src, "unsupported data file " + io::quoted(*file) + " (expected one file name)");
+      image_fail(src, "unsupported data file " + value_quoted(*file) + " (expected one file name)");
     }
     file_bytes = read_data_file(src, *file, "data file");
     data = file_bytes;
@@ -204,7 +204,7 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
   }
   if (const std::string* ls = field("line skip")) {
     const auto n = parse_integer(*ls);
-    if (!n || *n < 0) image_fail(src, "malformed line skip " + io::quoted(*ls));
+    if (!n || *n < 0) image_fail(src, "malformed line skip " + value_quoted(*ls));
     for (long long i = 0; i < *n && !data.empty(); ++i) {
       const std::size_t eol = data.find('\n');
       data.remove_prefix(eol == std::string_view::npos ? data.size() : eol + 1);
@@ -214,7 +214,7 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
   if (const std::string* bs = field("byte skip")) {
     const auto n = parse_integer(*bs);
     if (!n || *n < -1 || (*n == -1 && gzip))
-      image_fail(src, "malformed byte skip " + io::quoted(*bs));
+      image_fail(src, "malformed byte skip " + value_quoted(*bs));
     byte_skip = *n;
   }
   if (!gzip) {

@@ -264,14 +264,15 @@ Image image_from_bytes(const ImageSource& src, const ImageLayout& layout, std::s
 
 std::string read_data_file(const ImageSource& src, const std::string& file, const char* key) {
   if (src.from_memory) {
-    image_fail(src, "the data file " + io::quoted(file) + " (" + key +
+    image_fail(src, "the data file " + value_quoted(file) + " (" + key +
                         ") cannot be read from memory: there is no folder to find it in");
   }
   std::filesystem::path p(file);
   if (p.is_relative() && !src.folder.empty()) p = std::filesystem::path(src.folder) / p;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(p, ec)) {
-    image_fail(src, "the data file '" + p.string() + "' (" + key + ") does not exist");
+    // Named as the header names it, beside the header.
+    image_fail(src, "the data file " + value_quoted(file) + " (" + key + ") does not exist");
   }
   const FileText text = slurp(p.string());
   return std::string(text.view());
@@ -325,6 +326,20 @@ std::optional<std::array<double, 9>> parse_numbers(std::string_view s, std::size
     i = j;
   }
   if (count != n) return std::nullopt;
+  return out;
+}
+
+std::string value_quoted(std::string_view value) {
+  const std::string q = io::quoted(value);
+  std::string out;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (q.compare(i, 4, "\\x20") == 0) {
+      out += ' ';
+      i += 3;
+    } else {
+      out += q[i];
+    }
+  }
   return out;
 }
 

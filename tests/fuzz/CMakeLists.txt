@@ -23,3 +23,14 @@ add_executable(surface_fuzz surface_fuzz.cpp ${TESSA_SRC}/io/off_reader.cpp
   ${TESSA_SRC}/geometry/triangle_tree.cpp ${TESSA_SRC}/geometry/predicates.cpp)
 target_include_directories(surface_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/include ${TESSA_SRC})
 target_link_options(surface_fuzz PRIVATE -fsanitize=fuzzer)
+
+# The image readers (INR, NIfTI, MetaImage, NRRD), one target for all: the
+# first byte of an input chooses the format (see image_fuzz.cpp).
+find_package(ZLIB REQUIRED)
+add_executable(image_fuzz image_fuzz.cpp ${TESSA_SRC}/io/image.cpp ${TESSA_SRC}/io/image_reader.cpp
+  ${TESSA_SRC}/io/image_inr.cpp ${TESSA_SRC}/io/image_nifti.cpp ${TESSA_SRC}/io/image_metaimage.cpp
+  ${TESSA_SRC}/io/image_nrrd.cpp ${TESSA_SRC}/io/file_text.cpp)
+target_include_directories(image_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/include ${TESSA_SRC}
+  ${NIFTI_INCLUDE_DIR})
+target_link_libraries(image_fuzz PRIVATE ZLIB::ZLIB)
+target_link_options(image_fuzz PRIVATE -fsanitize=fuzzer)
