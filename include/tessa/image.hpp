@@ -57,8 +57,8 @@ class Image {
   std::size_t index(std::size_t i, std::size_t j, std::size_t k) const {
     return i + dims_[0] * (j + dims_[1] * k);
   }
-  // The voxel's value converted to double (64-bit integers above 2^53 lose
-  // their low bits).
+  // The voxel's value converted to double: the stored integer or float as it
+  // is, no scaling (64-bit integers above 2^53 lose their low bits).
   double value(std::size_t voxel) const;
   double value(std::size_t i, std::size_t j, std::size_t k) const { return value(index(i, j, k)); }
   // Stores v converted to the word type: rounded to nearest and clamped to
@@ -100,7 +100,13 @@ struct ImageReadOptions {
 //   .mha, .mhd (+ data)  MetaImage, inline or a separate raw (or zlib) data file;
 //   .nrrd, .nhdr (+ data) NRRD, raw or gzip encoding, attached or detached.
 // Every integer and float word type of 1 to 8 bytes, either byte order.
-// Voxel size, origin and orientation are honoured. Throws InputError, one
+// Voxel size, origin and orientation are honoured, in the file's own world
+// coordinates (NIfTI's RAS, ITK's LPS for MetaImage: nothing is flipped); the
+// axes must be orthogonal (direction is then orthonormal: a rotation, or a
+// reflection where the file has one). NIfTI scaling is refused unless
+// scl_slope is 0, or 1 with scl_inter 0: the voxels keep their stored words.
+// docs/formats.md ("3D images") lists the keys each reader accepts. Throws
+// InputError, one
 // line starting "cannot read 'PATH': ", for a file that cannot be opened, a
 // malformed header (the key or field named), an unsupported word type or
 // encoding, a size that does not match the data (truncated file, too much
@@ -118,8 +124,11 @@ Image read_image_bytes(std::string_view name, std::string_view bytes,
 // Writes the image in the format its extension names: .inr, .inr.gz, .nii,
 // .nii.gz, .mha, .nrrd (attached data; gzip for .nii.gz and .inr.gz, raw
 // otherwise), so that read_image reads back the same voxels, word type,
-// spacing, origin and direction. Throws InputError naming the path for an
-// unknown extension, an empty image or a file that cannot be written.
+// spacing, origin and direction (NIfTI-1 rounds the geometry to float32).
+// Throws InputError naming the path for an unknown extension, an empty image,
+// a direction other than the identity in .inr (Inrimage has no orientation),
+// more than 32767 voxels along an axis in .nii, or a file that cannot be
+// written.
 void write_image(const std::string& path, const Image& image);
 
 // A labeled (segmented) image: every voxel value is a tissue label, and the
