@@ -38,9 +38,11 @@ inline constexpr std::size_t kDefaultMaxImageBytes = std::size_t{8} << 30;
 // A regular grid of nx x ny x nz voxels. Voxel (i, j, k) is stored at
 // i + nx (j + ny k) (x fastest) and its centre is at
 //   origin + direction * (i spacing.x, j spacing.y, k spacing.z)
-// in world coordinates (direction: a rotation, row-major, the identity by
-// default; its columns are the image axes in world space). Readers fill
-// spacing, origin and direction from the file; the domains honour all three.
+// in world coordinates (direction: orthonormal, row-major, the identity by
+// default; its columns are the image axes in world space, and its transpose
+// is its inverse; a reader gives a rotation, or a reflection (determinant -1)
+// when the file's axes are left-handed). Readers fill spacing, origin and
+// direction from the file; the domains honour all three.
 class Image {
  public:
   Image() = default;

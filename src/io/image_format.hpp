@@ -46,7 +46,8 @@ std::size_t checked_image_bytes(const std::array<std::size_t, 3>& dims, ImageWor
                                 std::size_t max_bytes, const std::string& context);
 
 // Checks spacing (positive, finite), origin (finite) and direction (finite;
-// columns normalized, then orthonormal), normalizing direction's columns.
+// columns normalized, then orthogonal to 1e-4), then makes direction
+// orthonormal to rounding (Gram-Schmidt).
 void check_geometry(const ImageSource& src, ImageLayout& layout);
 
 // An incremental inflater over an in-memory gzip or zlib stream (either,

@@ -111,6 +111,17 @@ void check_geometry(const ImageSource& src, ImageLayout& layout) {
     image_fail(src, "the image axes are not orthogonal (axes " + triple(axis[0]) + ", " +
                         triple(axis[1]) + ", " + triple(axis[2]) + ")");
   }
+  // Orthonormal to rounding (Gram-Schmidt, keeping the handedness), so that
+  // the transpose is the inverse.
+  axis[1] = axis[1] - dot(axis[0], axis[1]) * axis[0];
+  axis[1] = axis[1] / norm(axis[1]);
+  axis[2] = axis[2] - dot(axis[0], axis[2]) * axis[0] - dot(axis[1], axis[2]) * axis[1];
+  axis[2] = axis[2] / norm(axis[2]);
+  for (int c = 0; c < 3; ++c) {
+    d[c] = axis[c].x;
+    d[3 + c] = axis[c].y;
+    d[6 + c] = axis[c].z;
+  }
 }
 
 bool is_gzip(std::string_view bytes) {

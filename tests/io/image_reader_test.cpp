@@ -292,6 +292,55 @@ TEST(ImageReadWrite, Nifti2) {
   const std::string path = scratch("two.nii");
   write_file(path, bytes);
   expect_same(read_image(path), image, "nifti-2 file", 1e-12);
+  // The other byte order.
+  char* p = bytes.data();
+  swap_words(p + offsetof(nifti_2_header, sizeof_hdr), 1, 4);
+  swap_words(p + offsetof(nifti_2_header, datatype), 2, 2);  // datatype, bitpix
+  swap_words(p + offsetof(nifti_2_header, dim), 8, 8);
+  swap_words(p + offsetof(nifti_2_header, pixdim), 8, 8);
+  swap_words(p + offsetof(nifti_2_header, vox_offset), 3, 8);  // vox_offset, scl_slope, scl_inter
+  swap_words(p + offsetof(nifti_2_header, qform_code), 2, 4);  // qform_code, sform_code
+  swap_words(p + offsetof(nifti_2_header, quatern_b), 6 + 12, 8);
+  swap_words(p + 544, image.voxel_count(), 2);
+  expect_same(read_image_bytes("big2.nii", bytes), image, "nifti-2 big-endian", 1e-12);
+}
+
+TEST(ImageReadWrite, NearlyOrthogonalAxesAreMadeOrthonormal) {
+  // Axes 1e-6 off a right angle (within the tolerance of float headers).
+  const std::string header =
+      "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n"
+      "space directions: (2,0,0) (0.000001,3,0) (0,0,4)\nspace origin: (1,2,3)\n\n\x05";
+  const Image image = read_image_bytes("skew.nrrd", header);
+  const auto& d = image.direction;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      const double dot = d[a] * d[b] + d[3 + a] * d[3 + b] + d[6 + a] * d[6 + b];
+      EXPECT_NEAR(dot, a == b ? 1 : 0, 1e-15) << a << " " << b;
+    }
+  }
+  EXPECT_NEAR(image.spacing.y, 3, 1e-12);
+  EXPECT_EQ(image.value(0), 5);
+}
+
+TEST(ImageReadWrite, HeaderSizeAndByteSkip) {
+  // MetaImage HeaderSize -1: the voxels are the data file's last bytes.
+  const std::string mhd = scratch("skip.mhd");
+  write_file(scratch("skip.raw"), "junk\x01\x02");
+  write_file(mhd,
+             "NDims = 3\nDimSize = 2 1 1\nElementType = MET_UCHAR\nHeaderSize = -1\n"
+             "ElementDataFile = skip.raw\n");
+  Image image = read_image(mhd);
+  EXPECT_EQ(image.value(0), 1);
+  EXPECT_EQ(image.value(1), 2);
+  // NRRD line skip and byte skip in a detached file.
+  const std::string nhdr = scratch("skip.nhdr");
+  write_file(scratch("skip2.raw"), "line one\nline two\nXY\x07\x08");
+  write_file(nhdr,
+             "NRRD0005\ntype: uchar\ndimension: 3\nsizes: 1 2 1\nencoding: raw\n"
+             "line skip: 2\nbyte skip: 2\ndata file: skip2.raw\n");
+  image = read_image(nhdr);
+  EXPECT_EQ(image.value(0), 7);
+  EXPECT_EQ(image.value(1), 8);
 }
 
 TEST(ImageReadWrite, NiftiPair) {
