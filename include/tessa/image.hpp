@@ -106,14 +106,14 @@ struct ImageReadOptions {
 // coordinates (NIfTI's RAS, ITK's LPS for MetaImage: nothing is flipped); the
 // axes must be orthogonal (direction is then orthonormal: a rotation, or a
 // reflection where the file has one). NIfTI scaling is refused unless
-// scl_slope is 0, or 1 with scl_inter 0: the voxels keep their stored words.
-// docs/formats.md ("3D images") lists the keys each reader accepts. Throws
-// InputError, one
-// line starting "cannot read 'PATH': ", for a file that cannot be opened, a
-// malformed header (the key or field named), an unsupported word type or
-// encoding, a size that does not match the data (truncated file, too much
-// data), corrupt compressed data, a non-positive or non-finite voxel size, a
-// non-finite origin or direction, or an image larger than max_bytes.
+// scl_slope is 0 (or NaN), or 1 with scl_inter 0: the voxels keep their
+// stored words. docs/formats.md ("3D images") lists the keys each reader
+// accepts. Throws InputError, one line starting "cannot read 'PATH': ", for
+// a file that cannot be opened, a malformed header (the key or field named),
+// an unsupported word type or encoding, a size that does not match the data
+// (truncated file, too much data), corrupt compressed data, a non-positive or
+// non-finite voxel size, a non-finite origin or direction, axes that are not
+// orthogonal, a missing data file, or an image larger than max_bytes.
 Image read_image(const std::string& path, const ImageReadOptions& options = {});
 
 // The same from bytes in memory, `name` standing for the path in messages and

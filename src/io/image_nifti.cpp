@@ -5,9 +5,9 @@
 // World coordinates are the file's (RAS, as NIfTI stores them, not flipped
 // to ITK's LPS): the sform when sform_code > 0, else the qform (quaternion,
 // qfac in pixdim[0]) when qform_code > 0, else pixdim along the identity.
-// Scaled values (scl_slope other than 0, or 1 with scl_inter 0) are refused:
-// the image keeps the stored words, and applying the scaling would change
-// their type.
+// Scaled values (scl_slope other than 0, or 1 with scl_inter 0; NaN is 0)
+// are refused: the image keeps the stored words, and applying the scaling
+// would change their type.
 #include <nifti1.h>
 #include <nifti2.h>
 
@@ -181,9 +181,12 @@ ImageLayout layout_of(const ImageSource& src, const Header& h, bool swap) {
     }
   }
   layout.type = word_type(src, h.datatype);
-  if (h.slope != 0 && !(h.slope == 1 && h.inter == 0)) {
-    image_fail(src, "scl_slope " + format_number(h.slope) + " and scl_inter " +
-                        format_number(h.inter) +
+  // Non-finite values count as 0, as nifti1_io reads them (nibabel writes
+  // NaN for "no scaling").
+  const double slope = std::isfinite(h.slope) ? h.slope : 0;
+  const double inter = std::isfinite(h.inter) ? h.inter : 0;
+  if (slope != 0 && !(slope == 1 && inter == 0)) {
+    image_fail(src, "scl_slope " + format_number(slope) + " and scl_inter " + format_number(inter) +
                         ": scaled voxel values are not supported (scl_slope must be 0, or 1 "
                         "with scl_inter 0)");
   }

@@ -373,6 +373,11 @@ TEST(ImageReadWrite, NiftiRefusesScaling) {
   const float zero = 0;
   std::memcpy(bytes.data() + offsetof(nifti_1_header, scl_slope), &zero, 4);
   EXPECT_NO_THROW(read_image_bytes("s.nii", bytes));
+  // NaN, as nibabel writes for no scaling, is no scaling.
+  const float nan = std::nanf("");
+  std::memcpy(bytes.data() + offsetof(nifti_1_header, scl_slope), &nan, 4);
+  std::memcpy(bytes.data() + offsetof(nifti_1_header, scl_inter), &nan, 4);
+  EXPECT_NO_THROW(read_image_bytes("s.nii", bytes));
 }
 
 TEST(ImageReadWrite, InrBigEndianAndGzip) {
