@@ -96,9 +96,12 @@ void check_geometry(const ImageSource& src, ImageLayout& layout) {
   Vec3 axis[3];
   for (int c = 0; c < 3; ++c) {
     axis[c] = {d[c], d[3 + c], d[6 + c]};
-    const double n = norm(axis[c]);
-    if (!(n > 1e-12)) image_fail(src, "image axis " + std::to_string(c + 1) + " has length 0");
-    axis[c] = axis[c] / n;
+    // Scaled by its largest entry first: 1e308 or 1e-300 squared would not
+    // be a number.
+    const double m = std::max({std::fabs(axis[c].x), std::fabs(axis[c].y), std::fabs(axis[c].z)});
+    if (!(m > 0)) image_fail(src, "image axis " + std::to_string(c + 1) + " has length 0");
+    axis[c] = axis[c] / m;
+    axis[c] = axis[c] / norm(axis[c]);
     d[c] = axis[c].x;
     d[3 + c] = axis[c].y;
     d[6 + c] = axis[c].z;
