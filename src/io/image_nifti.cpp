@@ -194,7 +194,10 @@ ImageLayout layout_of(const ImageSource& src, const Header& h, bool swap) {
     // The columns of the 3x3 block are the image axes times the voxel size.
     Vec3 col[3];
     for (int c = 0; c < 3; ++c) col[c] = {h.srow[c], h.srow[4 + c], h.srow[8 + c]};
-    layout.spacing = {norm(col[0]), norm(col[1]), norm(col[2])};
+    // hypot: no overflow for entries near the largest double.
+    layout.spacing = {std::hypot(col[0].x, col[0].y, col[0].z),
+                      std::hypot(col[1].x, col[1].y, col[1].z),
+                      std::hypot(col[2].x, col[2].y, col[2].z)};
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) layout.direction[3 * r + c] = h.srow[4 * r + c];
     }

@@ -166,7 +166,7 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
         image_fail(src, "malformed space directions " + value_quoted(*d) +
                             " (expected 3 vectors '(x,y,z)')");
       }
-      const double n = norm(*v);
+      const double n = std::hypot(v->x, v->y, v->z);
       layout.spacing[c] = n;
       layout.direction[c] = v->x;
       layout.direction[3 + c] = v->y;

@@ -89,6 +89,14 @@ void check_geometry(const ImageSource& src, ImageLayout& layout) {
   if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.z)) {
     image_fail(src, "non-finite origin (" + triple(o) + ")");
   }
+  // The image's box must be finite too: the domains work in world
+  // coordinates.
+  double reach = std::fabs(o.x) + std::fabs(o.y) + std::fabs(o.z);
+  for (int c = 0; c < 3; ++c) reach += s[c] * double(layout.dims[c]);
+  if (!std::isfinite(reach) || reach > 1e300) {
+    image_fail(src, "the image's extent is too large (voxel size " + triple(s) + ", origin " +
+                        triple(o) + ")");
+  }
   auto& d = layout.direction;
   for (const double v : d) {
     if (!std::isfinite(v)) image_fail(src, "non-finite orientation");
