@@ -564,6 +564,28 @@ TEST(ImageCorpus, FuzzSeedsKeepThePromise) {
   EXPECT_GE(images, 12u);
 }
 
+// Files written by nibabel 5.0 (Debian 12): an int16 2 x 3 x 4 image whose
+// data[i, j, k] is i + 2 j + 6 k, affine rows (0 -0.5 0 10), (0.75 0 0 -20),
+// (0 0 1.5 5), scl_slope and scl_inter NaN; in the sform and qform, the
+// qform only, and NIfTI-2.
+TEST(ImageReadWrite, NibabelFiles) {
+  const std::string dir = std::string(TESSA_SOURCE_DIR) + "/tests/io/good_image/";
+  for (const char* name :
+       {"nibabel_sform.nii", "nibabel_sform.nii.gz", "nibabel_qform.nii", "nibabel_nifti2.nii"}) {
+    const Image image = read_image(dir + name);
+    EXPECT_EQ(image.dims(), (std::array<std::size_t, 3>{2, 3, 4})) << name;
+    EXPECT_EQ(image.word_type(), T::i16) << name;
+    EXPECT_EQ(image.value(1, 2, 3), 23) << name;
+    const Vec3 spacing{0.75, 0.5, 1.5}, origin{10, -20, 5};
+    const std::array<double, 9> direction{0, -1, 0, 1, 0, 0, 0, 0, 1};
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(image.spacing[i], spacing[i], 1e-7) << name;
+      EXPECT_NEAR(image.origin[i], origin[i], 1e-7) << name;
+    }
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(image.direction[i], direction[i], 1e-7) << name;
+  }
+}
+
 #ifdef TESSA_DATA_DIR
 const std::string kDataDir = TESSA_DATA_DIR;
 #else
