@@ -36,11 +36,22 @@ const std::string kSeedDir = std::string(TESSA_SOURCE_DIR) + "/tests/fuzz/corpus
 const T kAllTypes[] = {T::u8,  T::i8,  T::u16, T::i16, T::u32,
                        T::i32, T::u64, T::i64, T::f32, T::f64};
 
-// A scratch folder of this test process.
+fs::path scratch_dir() {
+  return fs::temp_directory_path() / ("tessa_image_test_" + std::to_string(getpid()));
+}
+
+// A file in the scratch folder of this test process, removed at its end.
 std::string scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tessa_image_test_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  struct Cleanup : ::testing::Environment {
+    void TearDown() override {
+      std::error_code ec;
+      fs::remove_all(scratch_dir(), ec);
+    }
+  };
+  static const bool registered = (::testing::AddGlobalTestEnvironment(new Cleanup), true);
+  (void)registered;
+  fs::create_directories(scratch_dir());
+  return (scratch_dir() / name).string();
 }
 
 std::string read_file(const std::string& path) {
