@@ -1,5 +1,5 @@
-// 3D images (public API; readers and writers in src/io, domains in
-// src/domain): the voxels of a segmented (labeled) or gray-level scan, held
+// 3D images (public API; the Image type and the domains in src/domain, the
+// readers and writers in src/io): the voxels of a segmented (labeled) or gray-level scan, held
 // once in memory in the file's own word type, and the two domains made from
 // them. docs/images.md is the user's guide.
 #pragma once

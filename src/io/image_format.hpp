@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "domain/image_bytes.hpp"
 #include "tessa/image.hpp"
 
 namespace tessa::io {
@@ -39,11 +40,7 @@ struct ImageLayout {
   std::array<double, 9> direction{1, 0, 0, 0, 1, 0, 0, 0, 1};
 };
 
-// The payload size of dims x word_size(type), checked for overflow and
-// against max_bytes; throws InputError with `context` ("cannot read 'PATH'"
-// or "image") otherwise.
-std::size_t checked_image_bytes(const std::array<std::size_t, 3>& dims, ImageWordType type,
-                                std::size_t max_bytes, const std::string& context);
+using domain::checked_image_bytes;  // src/domain/image_bytes.hpp
 
 // Checks spacing (positive, finite), origin (finite) and direction (finite;
 // columns normalized, then orthogonal to 1e-4), then makes direction

@@ -24,27 +24,6 @@ void image_fail(const ImageSource& src, const std::string& what) {
   throw InputError(read_context(src.name) + ": " + what);
 }
 
-std::size_t checked_image_bytes(const std::array<std::size_t, 3>& dims, ImageWordType type,
-                                std::size_t max_bytes, const std::string& context) {
-  const std::string shape = std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
-                            std::to_string(dims[2]) + " voxels of " + word_type_name(type);
-  if (dims[0] == 0 || dims[1] == 0 || dims[2] == 0) {
-    throw InputError(context + ": a dimension is 0 (" + shape + ")");
-  }
-  std::size_t bytes = word_size(type);
-  for (const std::size_t d : dims) {
-    if (bytes > std::numeric_limits<std::size_t>::max() / d) {
-      throw InputError(context + ": the image is too large (" + shape + ")");
-    }
-    bytes *= d;
-  }
-  if (bytes > max_bytes) {
-    throw InputError(context + ": the image needs " + std::to_string(bytes) + " bytes (" + shape +
-                     "), more than the limit of " + std::to_string(max_bytes));
-  }
-  return bytes;
-}
-
 namespace {
 
 std::string triple(Vec3 v) {

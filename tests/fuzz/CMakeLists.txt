@@ -27,7 +27,7 @@ target_link_options(surface_fuzz PRIVATE -fsanitize=fuzzer)
 # The image readers (INR, NIfTI, MetaImage, NRRD), one target for all: the
 # first byte of an input chooses the format (see image_fuzz.cpp).
 find_package(ZLIB REQUIRED)
-add_executable(image_fuzz image_fuzz.cpp ${TESSA_SRC}/io/image.cpp ${TESSA_SRC}/io/image_reader.cpp
+add_executable(image_fuzz image_fuzz.cpp ${TESSA_SRC}/domain/image.cpp ${TESSA_SRC}/io/image_reader.cpp
   ${TESSA_SRC}/io/image_inr.cpp ${TESSA_SRC}/io/image_nifti.cpp ${TESSA_SRC}/io/image_metaimage.cpp
   ${TESSA_SRC}/io/image_nrrd.cpp ${TESSA_SRC}/io/file_text.cpp)
 target_include_directories(image_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/include ${TESSA_SRC}

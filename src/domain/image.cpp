@@ -1,11 +1,11 @@
-// The Image type (io layer): its word types, voxel access and world mapping.
-// See include/tessa/image.hpp.
+// The Image type (domain layer: the domains read it, the readers in src/io
+// fill it): its word types, voxel access and world mapping. See include/tessa/image.hpp.
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
 
-#include "io/image_format.hpp"
+#include "domain/image_bytes.hpp"
 #include "tessa/error.hpp"
 #include "tessa/image.hpp"
 
@@ -63,7 +63,7 @@ bool is_integer(ImageWordType type) {
 
 Image::Image(std::array<std::size_t, 3> dims, ImageWordType type, std::size_t max_bytes)
     : dims_(dims), type_(type) {
-  data_.resize(io::checked_image_bytes(dims, type, max_bytes, "image"));
+  data_.resize(domain::checked_image_bytes(dims, type, max_bytes, "image"));
 }
 
 namespace {
@@ -164,3 +164,28 @@ Vec3 Image::world(double i, double j, double k) const {
 }
 
 }  // namespace tessa
+
+namespace tessa::domain {
+
+std::size_t checked_image_bytes(const std::array<std::size_t, 3>& dims, ImageWordType type,
+                                std::size_t max_bytes, const std::string& context) {
+  const std::string shape = std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
+                            std::to_string(dims[2]) + " voxels of " + word_type_name(type);
+  if (dims[0] == 0 || dims[1] == 0 || dims[2] == 0) {
+    throw InputError(context + ": a dimension is 0 (" + shape + ")");
+  }
+  std::size_t bytes = word_size(type);
+  for (const std::size_t d : dims) {
+    if (bytes > std::numeric_limits<std::size_t>::max() / d) {
+      throw InputError(context + ": the image is too large (" + shape + ")");
+    }
+    bytes *= d;
+  }
+  if (bytes > max_bytes) {
+    throw InputError(context + ": the image needs " + std::to_string(bytes) + " bytes (" + shape +
+                     "), more than the limit of " + std::to_string(max_bytes));
+  }
+  return bytes;
+}
+
+}  // namespace tessa::domain
