@@ -477,6 +477,79 @@ BALL_AND_SPECK = ("min(sqrt(x^2+y^2+z^2)-1,"
                   "sqrt((x-1.515625)^2+(y-0.015625)^2+(z-0.015625)^2)-0.015)")
 
 
+def write_inr(path, dims, spacing, voxels):
+    # An Inrimage file of uint8 voxels (x fastest): the 256-byte header, then the bytes.
+    head = ("#INRIMAGE-4#{\nXDIM=%d\nYDIM=%d\nZDIM=%d\nVDIM=1\nTYPE=unsigned fixed\n"
+            "PIXSIZE=8 bits\nCPU=decm\nVX=%g\nVY=%g\nVZ=%g\n" % (tuple(dims) + tuple(spacing)))
+    head += "\n" * (252 - len(head)) + "##}\n"
+    with open(path, "wb") as f:
+        f.write(head.encode() + bytes(voxels))
+
+
+def test_images(tmp):
+    # A labeled image (two balls, labels 3 and 127, in 24^3 voxels of 0.5 x 0.5
+    # x 1) and a gray one (a gzip NRRD of floats), meshed through the command.
+    import gzip
+    import struct
+    n = 24
+    labels = []
+    for k in range(n):
+        for j in range(n):
+            for i in range(n):
+                a = ((i - 9) ** 2 + (j - 11.5) ** 2 + ((k - 11.5) * 2) ** 2) ** 0.5
+                b = ((i - 17) ** 2 + (j - 11.5) ** 2 + ((k - 11.5) * 2) ** 2) ** 0.5
+                labels.append(127 if b <= 5 else 3 if a <= 8 else 0)
+    image = os.path.join(tmp, "balls.inr")
+    write_inr(image, (n, n, n), (0.5, 0.5, 1), labels)
+    out = os.path.join(tmp, "balls.mesh")
+    args = ["mesh", "--image", image, "--facet-size", "1", "--facet-distance", "0.2",
+            "--cell-size", "1", "--cell-size-in", "127=0.4", "-o", out, "--stats"]
+    stats = json_stats(run(args), args)
+    check(sorted(stats.get("subdomains", {})) == ["127", "3"],
+          "--image: subdomains %r, want the image's labels 3 and 127" % stats.get("subdomains"))
+    r = meshcheck(out, "--image")
+    check(r.get("dihedral_min", 0) >= 14, "--image: min dihedral %r" % r.get("dihedral_min"))
+    by_label = r.get("volume_by_label", {})
+    # The balls' volumes (clipped by the image box along z: |z| <= 12 of 0..23).
+    check(abs(by_label.get("127", 0) - 4 / 3 * 3.14159 * 2.5 ** 3) < 0.15 * 65.4,
+          "--image: label 127 volume %r" % by_label.get("127"))
+    # The smaller cell size in label 127: smaller tetrahedra there.
+    sub = stats.get("subdomains", {})
+    check(sub.get("127", 0) / max(by_label.get("127", 1), 1e-9) >
+          2 * sub.get("3", 0) / max(by_label.get("3", 1), 1e-9),
+          "--image: --cell-size-in 127=0.4 did not refine label 127: %r %r" % (sub, by_label))
+    # Label weights give the same labels.
+    stats = json_stats(run(["mesh", "--image", image, "--label-weights", "--facet-size", "1",
+                            "-o", out, "--stats"]), ["--label-weights"])
+    check(sorted(stats.get("subdomains", {})) == ["127", "3"],
+          "--label-weights: subdomains %r" % stats.get("subdomains"))
+    # Gray: exp(-(r/5)^2) above exp(-1) is the ball of radius 5 (voxels of 1).
+    import math
+    values = [math.exp(-(((i - 9.5) ** 2 + (j - 9.5) ** 2 + (k - 9.5) ** 2) / 25))
+              for k in range(20) for j in range(20) for i in range(20)]
+    gray = os.path.join(tmp, "gray.nrrd")
+    with open(gray, "wb") as f:
+        f.write(b"NRRD0004\ntype: float\ndimension: 3\nsizes: 20 20 20\nencoding: gzip\n"
+                b"endian: little\nspacings: 1 1 1\n\n")
+        f.write(gzip.compress(struct.pack("<%df" % len(values), *values)))
+    out = os.path.join(tmp, "gray.mesh")
+    args = ["mesh", "--image", gray, "--iso-value", str(math.exp(-1)), "--facet-size", "1",
+            "--facet-distance", "0.05", "-o", out, "--stats"]
+    stats = json_stats(run(args), args)
+    check(list(stats.get("subdomains", {})) == ["1"], "--iso-value: subdomains %r" %
+          stats.get("subdomains"))
+    r = meshcheck(out, "--iso-value")
+    check(abs(r.get("volume", 0) - 4 / 3 * math.pi * 125) < 0.05 * 523.6,
+          "--iso-value: volume %r, want the ball's 523.6" % r.get("volume"))
+    check_one_error_line(["mesh", "--image", os.path.join(tmp, "missing.nii"), "-o", out])
+    bad = os.path.join(tmp, "float_labels.nrrd")
+    with open(bad, "wb") as f:
+        f.write(b"NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+                b"endian: little\n\n" + struct.pack("<8f", *([1.0] * 8)))
+    p = run(["mesh", "--image", bad, "-o", out], ok=False)
+    check("labels must be integers" in p.stderr, "float labels: %r" % p.stderr)
+
+
 def test_initial_points(tmp):
     points = os.path.join(tmp, "points.txt")
     with open(points, "w") as f:
@@ -525,6 +598,7 @@ with tempfile.TemporaryDirectory() as tmp:
     test_help()
     test_surfaces(tmp)
     test_initial_points(tmp)
+    test_images(tmp)
     for test in NEEDS_OPTIMIZERS:
         test(tmp)
 
