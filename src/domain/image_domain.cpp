@@ -110,7 +110,13 @@ ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const LabeledImageO
   with_word_type(im.word_type(), [&](auto t) {
     using T = decltype(t);
     const std::byte* data = im.data();
+    const long nx = static_cast<long>(im.dims()[0]), ny = static_cast<long>(im.dims()[1]);
+    long i = -1, j = 0, k = 0;
     for (std::size_t v = 0; v < n; ++v) {
+      if (++i == nx) {
+        i = 0;
+        if (++j == ny) j = 0, ++k;
+      }
       const T x = word<T>(data, v);
       bool bad;
       std::string shown;
@@ -135,6 +141,7 @@ ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const LabeledImageO
       }
       ++inside;
       max_label = std::max(max_label, l);
+      include_in_crop(i, j, k);
     }
   });
   if (inside == 0) {
@@ -142,7 +149,7 @@ ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const LabeledImageO
                       std::to_string(outside_label_) + ")");
   }
   max_label_ = max_label;
-  set_geometry(options.relative_error);
+  set_geometry(options.relative_error, false);
   if (options.label_weights) compute_label_weights(options.label_weights_sigma);
 }
 
@@ -161,20 +168,47 @@ ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const GrayImageOpti
   iso_ = options.iso_value;
   value_outside_ = options.value_outside;
   inside_above_ = options.inside_above;
-  if (!is_integer(im.word_type())) {
-    const std::size_t n = im.voxel_count();
+  // Finite values, and the voxels on the inside side of the iso value.
+  const std::size_t n = im.voxel_count();
+  const long nx = static_cast<long>(im.dims()[0]), ny = static_cast<long>(im.dims()[1]);
+  auto inside = [&](double x) { return inside_above_ ? x > iso_ : x < iso_; };
+  with_word_type(im.word_type(), [&](auto t) {
+    using T = decltype(t);
+    const std::byte* data = im.data();
+    long i = -1, j = 0, k = 0;
     for (std::size_t v = 0; v < n; ++v) {
-      if (!std::isfinite(im.value(v))) {
-        throw DomainError("gray image: " + voxel_name(im, v) + " is " +
-                          util::format_number(im.value(v)) + ", voxel values must be finite");
+      if (++i == nx) {
+        i = 0;
+        if (++j == ny) j = 0, ++k;
       }
+      const double x = static_cast<double>(word<T>(data, v));
+      if constexpr (!std::is_integral_v<T>) {
+        if (!std::isfinite(x)) {
+          throw DomainError("gray image: " + voxel_name(im, v) + " is " + util::format_number(x) +
+                            ", voxel values must be finite");
+        }
+      }
+      if (inside(x)) include_in_crop(i, j, k);
     }
+  });
+  if (crop_lo_[0] > crop_hi_[0] && !inside(value_outside_)) {
+    throw DomainError(std::string("gray image: no voxel is ") +
+                      (inside_above_ ? "above" : "below") + " the iso value " +
+                      util::format_number(iso_) + " (nor is the value outside)");
   }
   max_label_ = 1;
-  set_geometry(options.relative_error);
+  set_geometry(options.relative_error, inside(value_outside_));
 }
 
-void ImageDomain::set_geometry(double relative_error) {
+void ImageDomain::include_in_crop(long i, long j, long k) {
+  const long q[3] = {i, j, k};
+  for (int a = 0; a < 3; ++a) {
+    crop_lo_[a] = std::min(crop_lo_[a], q[a]);
+    crop_hi_[a] = std::max(crop_hi_[a], q[a]);
+  }
+}
+
+void ImageDomain::set_geometry(double relative_error, bool outside_is_inside) {
   const Image& im = *image_;
   for (int a = 0; a < 3; ++a) n_[a] = static_cast<long>(im.dims()[a]);
   spacing_ = im.spacing;
@@ -206,13 +240,25 @@ void ImageDomain::set_geometry(double relative_error) {
   if (!is_finite(lo) || !is_finite(hi))
     throw DomainError("image domain: the image box is not finite");
   error_bound_ = relative_error * norm(hi - lo);
+  // The sampling covers the voxel centres from one before the first voxel
+  // inside to one after the last (or the whole image and the layer around
+  // it, when the value outside is inside): beyond them everything is outside.
+  for (int a = 0; a < 3; ++a) {
+    if (outside_is_inside) {
+      crop_lo_[a] = -1;
+      crop_hi_[a] = n_[a];
+    } else {
+      crop_lo_[a] = std::max(crop_lo_[a] - 1, -1L);
+      crop_hi_[a] = std::min(crop_hi_[a] + 1, n_[a]);
+    }
+  }
   // Sampling stride: at most kMaxSamplingCells cells per axis and
   // kMaxImageSamplingPoints points.
   for (stride_ = 1;; ++stride_) {
     std::size_t points = 1;
     bool fits = true;
     for (int a = 0; a < 3; ++a) {
-      const long cells = (n_[a] + 1 + stride_ - 1) / stride_;
+      const long cells = (crop_hi_[a] - crop_lo_[a] + stride_ - 1) / stride_;
       fits = fits && cells <= kMaxSamplingCells;
       points *= static_cast<std::size_t>(cells + 1);
     }
@@ -311,24 +357,24 @@ int ImageDomain::labeled_at(const Vec3& q) const {
 
 template <class T>
 int ImageDomain::gray_at(const Vec3& q) const {
-  double v = value_outside_;
-  if (q.x > -1 && q.y > -1 && q.z > -1 && q.x < n_[0] && q.y < n_[1] && q.z < n_[2]) {
-    const double fx = std::floor(q.x), fy = std::floor(q.y), fz = std::floor(q.z);
-    const long i0 = static_cast<long>(fx), j0 = static_cast<long>(fy), k0 = static_cast<long>(fz);
-    const double t[3] = {q.x - fx, q.y - fy, q.z - fz};
-    const std::byte* data = image_->data();
-    v = 0;
-    for (int c = 0; c < 8; ++c) {
-      const long i = i0 + (c & 1), j = j0 + ((c >> 1) & 1), k = k0 + ((c >> 2) & 1);
-      const double w =
-          (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
-      if (w == 0) continue;
-      const double x = i < 0 || j < 0 || k < 0 || i >= n_[0] || j >= n_[1] || k >= n_[2]
-                           ? value_outside_
-                           : static_cast<double>(word<T>(
-                                 data, static_cast<std::size_t>(i + n_[0] * (j + n_[1] * k))));
-      v += w * x;
-    }
+  // Beyond the layer of outside values around the image: outside, so that
+  // the image box closes the domain whatever the value outside.
+  if (!(q.x > -1 && q.y > -1 && q.z > -1 && q.x < n_[0] && q.y < n_[1] && q.z < n_[2])) return 0;
+  const double fx = std::floor(q.x), fy = std::floor(q.y), fz = std::floor(q.z);
+  const long i0 = static_cast<long>(fx), j0 = static_cast<long>(fy), k0 = static_cast<long>(fz);
+  const double t[3] = {q.x - fx, q.y - fy, q.z - fz};
+  const std::byte* data = image_->data();
+  double v = 0;
+  for (int c = 0; c < 8; ++c) {
+    const long i = i0 + (c & 1), j = j0 + ((c >> 1) & 1), k = k0 + ((c >> 2) & 1);
+    const double w =
+        (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
+    if (w == 0) continue;
+    const double x = i < 0 || j < 0 || k < 0 || i >= n_[0] || j >= n_[1] || k >= n_[2]
+                         ? value_outside_
+                         : static_cast<double>(word<T>(
+                               data, static_cast<std::size_t>(i + n_[0] * (j + n_[1] * k))));
+    v += w * x;
   }
   return (inside_above_ ? v > iso_ : v < iso_) ? 1 : 0;
 }
@@ -380,31 +426,41 @@ std::optional<SurfacePoint> ImageDomain::intersect(const Vec3& a, const Vec3& b)
 }
 
 std::vector<SurfacePoint> ImageDomain::initial_points(int n, uint64_t /*seed*/) const {
-  // Grid point (i, j, k) is voxel centre (-1 + i s, -1 + j s, -1 + k s): the
-  // first and last layers lie outside the image.
+  // Grid point (i, j, k) is voxel centre crop_lo + (i s, j s, k s): the first
+  // and last layers are outside (beyond the voxels inside, or beyond the
+  // image).
   SamplingGrid grid;
-  grid.origin = {-1, -1, -1};
+  grid.origin = {double(crop_lo_[0]), double(crop_lo_[1]), double(crop_lo_[2])};
   grid.spacing = {double(stride_), double(stride_), double(stride_)};
-  for (int a = 0; a < 3; ++a) grid.cells[a] = static_cast<int>((n_[a] + 1 + stride_ - 1) / stride_);
+  for (int a = 0; a < 3; ++a) {
+    grid.cells[a] = static_cast<int>((crop_hi_[a] - crop_lo_[a] + stride_ - 1) / stride_);
+  }
   std::vector<int> labels(grid.point_count());
-  std::size_t g = 0;
-  for (int k = 0; k <= grid.cells[2]; ++k) {
-    const long vk = -1 + static_cast<long>(k) * stride_;
-    for (int j = 0; j <= grid.cells[1]; ++j) {
-      const long vj = -1 + static_cast<long>(j) * stride_;
-      for (int i = 0; i <= grid.cells[0]; ++i, ++g) {
-        const long vi = -1 + static_cast<long>(i) * stride_;
-        const bool in = vi >= 0 && vj >= 0 && vk >= 0 && vi < n_[0] && vj < n_[1] && vk < n_[2];
-        if (!in) {
-          labels[g] = 0;
-        } else if (gray_ || !weights_.empty()) {
-          labels[g] = label_at_index(Vec3{double(vi), double(vj), double(vk)});
-        } else {
-          labels[g] = voxel_label(static_cast<std::size_t>(vi + n_[0] * (vj + n_[1] * vk)));
+  const bool direct = !gray_ && weights_.empty();
+  with_word_type(image_->word_type(), [&](auto t) {
+    using T = decltype(t);
+    const std::byte* data = image_->data();
+    std::size_t g = 0;
+    for (int k = 0; k <= grid.cells[2]; ++k) {
+      const long vk = crop_lo_[2] + static_cast<long>(k) * stride_;
+      for (int j = 0; j <= grid.cells[1]; ++j) {
+        const long vj = crop_lo_[1] + static_cast<long>(j) * stride_;
+        for (int i = 0; i <= grid.cells[0]; ++i, ++g) {
+          const long vi = crop_lo_[0] + static_cast<long>(i) * stride_;
+          const bool in = vi >= 0 && vj >= 0 && vk >= 0 && vi < n_[0] && vj < n_[1] && vk < n_[2];
+          if (!in) {
+            labels[g] = 0;
+          } else if (direct) {
+            const int l = static_cast<int>(
+                word<T>(data, static_cast<std::size_t>(vi + n_[0] * (vj + n_[1] * vk))));
+            labels[g] = l == outside_label_ ? 0 : l;
+          } else {
+            labels[g] = label_at_index(Vec3{double(vi), double(vj), double(vk)});
+          }
         }
       }
     }
-  }
+  });
   BoundaryQueries queries;
   queries.intersect = [this](const Vec3& a, const Vec3& b) {
     return intersect(to_world(a), to_world(b));

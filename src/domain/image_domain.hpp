@@ -5,6 +5,7 @@
 // boundary sampler run on the voxel centres themselves.
 #pragma once
 
+#include <climits>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -19,7 +20,7 @@ namespace tessa::domain {
 
 // Most grid points the initial sampling of an image asks labels for at once:
 // a larger image is sampled at every second (third, ...) voxel centre.
-inline constexpr std::size_t kMaxImageSamplingPoints = std::size_t{1} << 24;
+inline constexpr std::size_t kMaxImageSamplingPoints = std::size_t{1} << 22;
 
 class ImageDomain final : public Domain {
  public:
@@ -44,8 +45,8 @@ class ImageDomain final : public Domain {
   // DomainError for a non-finite endpoint.
   std::optional<SurfacePoint> intersect(const Vec3& a, const Vec3& b) const override;
   bool crossings_follow_labels() const override { return true; }
-  // sample_grid_boundary on the voxel centres (every sampling_stride()-th),
-  // with one outside layer around the image.
+  // sample_grid_boundary on the voxel centres (every sampling_stride()-th)
+  // of the box of the voxels inside and one outside layer around it.
   std::vector<SurfacePoint> initial_points(int n, uint64_t seed) const override;
   // sampling_stride() times the largest voxel side.
   double sampling_resolution() const override;
@@ -68,7 +69,10 @@ class ImageDomain final : public Domain {
   int max_label() const { return max_label_; }
 
  private:
-  void set_geometry(double relative_error);
+  // The voxel box of the sampling (crop_lo_, crop_hi_) grows over the voxels
+  // inside; set_geometry widens it by the outside layer around them.
+  void include_in_crop(long i, long j, long k);
+  void set_geometry(double relative_error, bool outside_is_inside);
   void compute_label_weights(double sigma);
   // The label of voxel v (the outside label mapped to 0).
   int voxel_label(std::size_t v) const;
@@ -93,6 +97,7 @@ class ImageDomain final : public Domain {
   bool axis_aligned_ = true;
   Bbox bbox_;
   double error_bound_ = 0;
+  long crop_lo_[3] = {LONG_MAX, LONG_MAX, LONG_MAX}, crop_hi_[3] = {-1, -1, -1};
   int stride_ = 1;
   int max_label_ = 1;
 };

@@ -256,11 +256,19 @@ TEST(ImageDomain, InitialPointsOnFiftyBalls) {
 }
 
 TEST(ImageDomain, LargeImagesAreSampledWithAStride) {
+  // A rod along the whole of a 600-voxel axis: 601 cells are too many.
   auto image = std::make_shared<Image>(std::array<std::size_t, 3>{600, 40, 40}, ImageWordType::u8);
-  image->set(300, 20, 20, 1);
+  for (std::size_t i = 0; i < 600; ++i) image->set(i, 20, 20, 1);
   ImageDomain domain(image, LabeledImageOptions{});
   EXPECT_EQ(domain.sampling_stride(), 2);
   EXPECT_DOUBLE_EQ(domain.sampling_resolution(), 2.0);
+  // The sampling covers the voxels inside only: one voxel needs no stride.
+  auto speck = std::make_shared<Image>(std::array<std::size_t, 3>{600, 40, 40}, ImageWordType::u8);
+  speck->set(300, 20, 20, 1);
+  speck->set(303, 21, 20, 1);
+  ImageDomain small(speck, LabeledImageOptions{});
+  EXPECT_EQ(small.sampling_stride(), 1);
+  EXPECT_FALSE(small.initial_points(10, 1).empty());
 }
 
 TEST(ImageDomain, GrayImage) {
@@ -291,6 +299,19 @@ TEST(ImageDomain, GrayImage) {
   EXPECT_EQ(below.subdomain(c), 0);
   EXPECT_EQ(below.subdomain({0, 0, 0}), 1);
   EXPECT_FALSE(domain.initial_points(30, 1).empty());
+  // Beyond the image box: outside, even where the value outside is inside.
+  EXPECT_EQ(below.subdomain(image->world(-1.5, 3, 3)), 0);
+  EXPECT_EQ(below.subdomain(image->world(-0.9, 3, 3)), 1);
+  EXPECT_FALSE(below.initial_points(30, 1).empty());
+  GrayImageOptions high;
+  high.iso_value = 100;
+  try {
+    ImageDomain none(image, high);
+    FAIL();
+  } catch (const DomainError& e) {
+    EXPECT_STREQ(e.what(),
+                 "gray image: no voxel is above the iso value 100 (nor is the value outside)");
+  }
   image->set(3, 4, 5, NAN);
   try {
     ImageDomain bad(image, GrayImageOptions{});
