@@ -151,6 +151,7 @@ ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const LabeledImageO
   max_label_ = max_label;
   set_geometry(options.relative_error, false);
   if (options.label_weights) compute_label_weights(options.label_weights_sigma);
+  build_blocks();
 }
 
 ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const GrayImageOptions& options)
@@ -198,6 +199,7 @@ ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const GrayImageOpti
   }
   max_label_ = 1;
   set_geometry(options.relative_error, inside(value_outside_));
+  build_blocks();
 }
 
 void ImageDomain::include_in_crop(long i, long j, long k) {
@@ -297,12 +299,26 @@ int ImageDomain::labeled_at(const Vec3& q) const {
   if (!(q.x > -1 && q.y > -1 && q.z > -1 && q.x < n_[0] && q.y < n_[1] && q.z < n_[2])) return 0;
   const double fx = std::floor(q.x), fy = std::floor(q.y), fz = std::floor(q.z);
   const long i0 = static_cast<long>(fx), j0 = static_cast<long>(fy), k0 = static_cast<long>(fz);
-  const double t[3] = {q.x - fx, q.y - fy, q.z - fz};
   const std::byte* data = image_->data();
+  // Inside the image, the block first, then the 8 labels: most cells have one.
+  if (i0 >= 0 && j0 >= 0 && k0 >= 0 && i0 + 1 < n_[0] && j0 + 1 < n_[1] && k0 + 1 < n_[2]) {
+    if (const int b = block_answer(i0, j0, k0); b >= 0) return b;
+    const std::size_t nx = static_cast<std::size_t>(n_[0]);
+    const std::size_t plane = nx * static_cast<std::size_t>(n_[1]);
+    const std::size_t v = static_cast<std::size_t>(i0) + nx * static_cast<std::size_t>(j0) +
+                          plane * static_cast<std::size_t>(k0);
+    const T l = word<T>(data, v);
+    if (word<T>(data, v + 1) == l && word<T>(data, v + nx) == l && word<T>(data, v + nx + 1) == l &&
+        word<T>(data, v + plane) == l && word<T>(data, v + plane + 1) == l &&
+        word<T>(data, v + plane + nx) == l && word<T>(data, v + plane + nx + 1) == l) {
+      const int label = static_cast<int>(l);
+      return label == outside_label_ ? 0 : label;
+    }
+  }
+  const double t[3] = {q.x - fx, q.y - fy, q.z - fz};
   int labels[8];
   double w[8];
   std::size_t voxel[8];
-  bool all_same = true;
   for (int c = 0; c < 8; ++c) {
     const long i = i0 + (c & 1), j = j0 + ((c >> 1) & 1), k = k0 + ((c >> 2) & 1);
     w[c] = (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
@@ -314,10 +330,9 @@ int ImageDomain::labeled_at(const Vec3& q) const {
       const int l = static_cast<int>(word<T>(data, voxel[c]));
       labels[c] = l == outside_label_ ? 0 : l;
     }
-    all_same = all_same && labels[c] == labels[0];
   }
-  if (all_same) return labels[0];
-  // The distinct labels and their scores.
+  // The distinct labels and their scores (a cell of the border can still
+  // have one).
   int distinct[8];
   double score[8];
   int m = 0;
@@ -362,6 +377,9 @@ int ImageDomain::gray_at(const Vec3& q) const {
   if (!(q.x > -1 && q.y > -1 && q.z > -1 && q.x < n_[0] && q.y < n_[1] && q.z < n_[2])) return 0;
   const double fx = std::floor(q.x), fy = std::floor(q.y), fz = std::floor(q.z);
   const long i0 = static_cast<long>(fx), j0 = static_cast<long>(fy), k0 = static_cast<long>(fz);
+  if (i0 >= 0 && j0 >= 0 && k0 >= 0) {
+    if (const int b = block_answer(i0, j0, k0); b >= 0) return b;
+  }
   const double t[3] = {q.x - fx, q.y - fy, q.z - fz};
   const std::byte* data = image_->data();
   double v = 0;
@@ -377,6 +395,72 @@ int ImageDomain::gray_at(const Vec3& q) const {
     v += w * x;
   }
   return (inside_above_ ? v > iso_ : v < iso_) ? 1 : 0;
+}
+
+int ImageDomain::block_answer(long i0, long j0, long k0) const {
+  const long bi = i0 >> kBlockShift, bj = j0 >> kBlockShift, bk = k0 >> kBlockShift;
+  if (bi >= block_dims_[0] || bj >= block_dims_[1] || bk >= block_dims_[2]) return -1;
+  const std::size_t b =
+      static_cast<std::size_t>(bi) +
+      static_cast<std::size_t>(block_dims_[0]) *
+          (static_cast<std::size_t>(bj) +
+           static_cast<std::size_t>(block_dims_[1]) * static_cast<std::size_t>(bk));
+  return static_cast<int>(blocks_[b]) - 1;
+}
+
+void ImageDomain::build_blocks() {
+  // Block (bi, bj, bk) holds the cells whose base voxel is in
+  // [bi B, bi B + B) x ..., B = 2^kBlockShift: their corners are the voxels
+  // [bi B, bi B + B] x ... (blocks that would reach beyond the image stay
+  // mixed). One answer for all of them when every such voxel has one label
+  // (gray: one side of the iso value, trilinear values being convex
+  // combinations of the corners').
+  const long side = 1L << kBlockShift;
+  for (int a = 0; a < 3; ++a) block_dims_[a] = std::max(0L, (n_[a] - 1) / side);
+  const std::size_t count = static_cast<std::size_t>(block_dims_[0]) *
+                            static_cast<std::size_t>(block_dims_[1]) *
+                            static_cast<std::size_t>(block_dims_[2]);
+  blocks_.assign(count, 0);
+  if (count == 0) return;
+  const std::size_t nx = static_cast<std::size_t>(n_[0]);
+  const std::size_t plane = nx * static_cast<std::size_t>(n_[1]);
+  with_word_type(image_->word_type(), [&](auto t) {
+    using T = decltype(t);
+    const std::byte* data = image_->data();
+    auto answer = [&](T x) -> int {
+      if (gray_) {
+        const double v = static_cast<double>(x);
+        return (inside_above_ ? v > iso_ : v < iso_) ? 1 : 0;
+      }
+      const int l = static_cast<int>(x);
+      return l == outside_label_ ? 0 : l;
+    };
+    std::size_t b = 0;
+    for (long bk = 0; bk < block_dims_[2]; ++bk) {
+      for (long bj = 0; bj < block_dims_[1]; ++bj) {
+        for (long bi = 0; bi < block_dims_[0]; ++bi, ++b) {
+          const std::size_t v0 = static_cast<std::size_t>(bi * side) +
+                                 nx * static_cast<std::size_t>(bj * side) +
+                                 plane * static_cast<std::size_t>(bk * side);
+          const int first = answer(word<T>(data, v0));
+          bool one = true;
+          for (long k = 0; k <= side && one; ++k) {
+            for (long j = 0; j <= side && one; ++j) {
+              const std::size_t row =
+                  v0 + plane * static_cast<std::size_t>(k) + nx * static_cast<std::size_t>(j);
+              for (long i = 0; i <= side; ++i) {
+                if (answer(word<T>(data, row + static_cast<std::size_t>(i))) != first) {
+                  one = false;
+                  break;
+                }
+              }
+            }
+          }
+          if (one) blocks_[b] = static_cast<std::uint16_t>(first + 1);
+        }
+      }
+    }
+  });
 }
 
 int ImageDomain::label_at_index(const Vec3& q) const {

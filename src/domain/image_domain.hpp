@@ -74,6 +74,11 @@ class ImageDomain final : public Domain {
   void include_in_crop(long i, long j, long k);
   void set_geometry(double relative_error, bool outside_is_inside);
   void compute_label_weights(double sigma);
+  // The uniform blocks of cells (see build_blocks): the answer of every point
+  // in the cell of base voxel (i0, j0, k0) >= 0, or -1 when its block is mixed
+  // or beyond the blocks.
+  void build_blocks();
+  int block_answer(long i0, long j0, long k0) const;
   // The label of voxel v (the outside label mapped to 0).
   int voxel_label(std::size_t v) const;
   template <class T>
@@ -97,6 +102,12 @@ class ImageDomain final : public Domain {
   bool axis_aligned_ = true;
   Bbox bbox_;
   double error_bound_ = 0;
+  // Per block of 8^3 cells, 1 + the answer of all its points, or 0 (mixed):
+  // a query in a uniform block reads 2 bytes instead of 8 voxels spread over
+  // up to 4 cache lines.
+  static constexpr int kBlockShift = 3;
+  std::vector<std::uint16_t> blocks_;
+  long block_dims_[3] = {0, 0, 0};
   long crop_lo_[3] = {LONG_MAX, LONG_MAX, LONG_MAX}, crop_hi_[3] = {-1, -1, -1};
   int stride_ = 1;
   int max_label_ = 1;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <map>
 #include <set>
 
 #include "domain/labeled_domain.hpp"
@@ -54,6 +55,45 @@ TEST(ImageDomain, VoxelCentresHaveTheirOwnLabels) {
   EXPECT_DOUBLE_EQ(box.min.x, 10 - 0.5);
   EXPECT_DOUBLE_EQ(box.max.z, 1 + 2.0 * 20);
   EXPECT_EQ(domain.patch_sides(patch_index(7, 127)), (std::pair<int, int>{7, 127}));
+}
+
+// The labels' trilinear weights, computed the plain way: what subdomain()
+// answers, whether a point's block of cells is uniform or not.
+int plain_label(const Image& image, const Vec3& q) {
+  const auto& d = image.dims();
+  if (!(q.x > -1 && q.y > -1 && q.z > -1 && q.x < d[0] && q.y < d[1] && q.z < d[2])) return 0;
+  const long i0 = long(std::floor(q.x)), j0 = long(std::floor(q.y)), k0 = long(std::floor(q.z));
+  std::map<int, double> score;
+  for (int c = 0; c < 8; ++c) {
+    const long i = i0 + (c & 1), j = j0 + ((c >> 1) & 1), k = k0 + ((c >> 2) & 1);
+    const double w = (c & 1 ? q.x - i0 : 1 - (q.x - i0)) * (c & 2 ? q.y - j0 : 1 - (q.y - j0)) *
+                     (c & 4 ? q.z - k0 : 1 - (q.z - k0));
+    const bool in = i >= 0 && j >= 0 && k >= 0 && i < long(d[0]) && j < long(d[1]) && k < long(d[2]);
+    score[in ? int(image.value(i, j, k)) : 0] += w;
+  }
+  int best = score.begin()->first;
+  for (const auto& [label, w] : score) {
+    if (w > score[best]) best = label;
+  }
+  return best;
+}
+
+TEST(ImageDomain, AnswersAreTheLabelsTrilinearWeights) {
+  auto image = ball_image(40, 13, 2);
+  for (std::size_t k = 0; k < 40; ++k) {
+    for (std::size_t j = 0; j < 40; ++j) {
+      for (std::size_t i = 25; i < 40; ++i) {
+        if (image->value(i, j, k) == 2) image->set(i, j, k, 5);
+      }
+    }
+  }
+  ImageDomain domain(image, LabeledImageOptions{});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> x(-1.5, 40.5);
+  for (int r = 0; r < 200000; ++r) {
+    const Vec3 q{x(rng), x(rng), x(rng)};
+    ASSERT_EQ(domain.label_at_index(q), plain_label(*image, q)) << q.x << " " << q.y << " " << q.z;
+  }
 }
 
 TEST(ImageDomain, HonoursARotation) {
