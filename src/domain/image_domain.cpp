@@ -119,15 +119,15 @@ ImageDomain::ImageDomain(std::shared_ptr<const Image> image, const LabeledImageO
       }
       const T x = word<T>(data, v);
       bool bad;
-      std::string shown;
       if constexpr (std::is_signed_v<T>) {
         bad = x < 0 || static_cast<long long>(x) > kMaxLabel;
-        shown = std::to_string(static_cast<long long>(x));
       } else {
         bad = static_cast<unsigned long long>(x) > kMaxLabel;
-        shown = std::to_string(static_cast<unsigned long long>(x));
       }
       if (bad) {
+        const std::string shown = std::is_signed_v<T>
+                                      ? std::to_string(static_cast<long long>(x))
+                                      : std::to_string(static_cast<unsigned long long>(x));
         throw DomainError("labeled image: " + voxel_name(im, v) + " has label " + shown +
                           ", labels must be in 0..65535");
       }
