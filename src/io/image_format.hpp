@@ -1,6 +1,7 @@
 // What the image readers share (io layer, private): the layout a header
 // describes, the checks every reader makes of it, the voxel payload read from
-// raw bytes or an incremental gzip/zlib stream, and the per-format parsers
+// a file or memory (a ByteSource: the header in memory, the voxels read into
+// the image) or an incremental gzip/zlib stream, and the per-format parsers
 // (image_inr.cpp, image_nifti.cpp, image_metaimage.cpp, image_nrrd.cpp).
 #pragma once
 
@@ -80,27 +81,69 @@ class Inflater {
 
 bool is_gzip(std::string_view bytes);
 
-// The image of `layout` from raw bytes: exactly the payload's size, byte
-// swapped to native order; InputError (truncated, too much data) otherwise.
-Image image_from_raw(const ImageSource& src, const ImageLayout& layout, std::string_view data);
+// The bytes a parser reads: a file's, or memory's (read_image_bytes). Headers
+// are scanned in head(), the first bytes held in memory (all of them from
+// memory, or from a file that is not a regular one); the voxels are read from
+// their offset straight into the image, so that a file's voxels are never in
+// memory twice. size() is the whole size, known before anything is read.
+class ByteSource {
+ public:
+  explicit ByteSource(std::string_view bytes);
+  // InputError as io::slurp's ("cannot read 'PATH': cannot open (...)").
+  explicit ByteSource(const std::string& path);
+  ~ByteSource();
+  ByteSource(const ByteSource&) = delete;
+  ByteSource& operator=(const ByteSource&) = delete;
+
+  std::size_t size() const { return size_; }
+  std::string_view head() const { return memory_ ? bytes_ : std::string_view(buffer_); }
+  bool whole() const { return head().size() == size_; }
+  // Holds twice as many first bytes in head() (all at most); false when it
+  // holds them all already.
+  bool extend();
+  // Bytes [offset, offset + n) (cut at the end) in memory, head() grown to
+  // them: for compressed data, which is small.
+  std::string_view view(std::size_t offset, std::size_t n);
+  // Copies exactly bytes [offset, offset + n) to out; InputError when the
+  // file has become shorter.
+  void read(std::size_t offset, void* out, std::size_t n);
+
+ private:
+  void grow_to(std::size_t n);
+  void read_file(std::size_t offset, char* out, std::size_t n);
+
+  bool memory_ = true;
+  std::string_view bytes_;  // from memory
+  std::string path_;        // from a file
+  int fd_ = -1;
+  std::string buffer_;  // the file's first bytes
+  std::size_t size_ = 0;
+};
+
+// The image of `layout` from the raw bytes of `in` from `offset` (at most its
+// size) to its end: exactly the payload's size (InputError otherwise:
+// truncated, too much data), checked before allocating, read into the image
+// and byte swapped to native order.
+Image image_from_raw(const ImageSource& src, const ImageLayout& layout, ByteSource& in,
+                     std::size_t offset);
 // The same from a compressed stream: the payload is inflated straight into
 // the image after its declared size has passed max_bytes.
 Image image_from_stream(const ImageSource& src, const ImageLayout& layout, Inflater& in);
 // Raw or compressed (by the magic bytes, or `compressed` forcing it).
-Image image_from_bytes(const ImageSource& src, const ImageLayout& layout, std::string_view data,
-                       bool compressed);
+Image image_from_bytes(const ImageSource& src, const ImageLayout& layout, ByteSource& in,
+                       std::size_t offset, bool compressed);
 
-// A separate data file's bytes (relative to the header's folder), or
+// The path of a separate data file (relative to the header's folder), or
 // InputError naming it: missing, or reading from memory.
-std::string read_data_file(const ImageSource& src, const std::string& file, const char* key);
+std::string data_file_path(const ImageSource& src, const std::string& file, const char* key);
 
-// The parsers, each given the whole file's bytes.
-Image parse_inr(const ImageSource& src, std::string_view bytes);
-Image parse_nifti(const ImageSource& src, std::string_view bytes);
-// A NIfTI-1 .hdr with its .img (the .img's bytes).
-Image parse_nifti_pair(const ImageSource& src, std::string_view hdr, std::string_view img);
-Image parse_metaimage(const ImageSource& src, std::string_view bytes);
-Image parse_nrrd(const ImageSource& src, std::string_view bytes);
+// The parsers, each given the whole file.
+Image parse_inr(const ImageSource& src, ByteSource& in);
+Image parse_nifti(const ImageSource& src, ByteSource& in);
+// A NIfTI-1 .hdr with its .img.
+Image parse_nifti_pair(const ImageSource& src, std::string_view hdr, ByteSource& img);
+Image parse_metaimage(const ImageSource& src, ByteSource& in);
+Image parse_nrrd(const ImageSource& src, ByteSource& in);
 
 // Small text helpers of the header parsers.
 std::string_view trim(std::string_view s);

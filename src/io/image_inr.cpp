@@ -3,7 +3,8 @@
 // of 256 bytes when written by the tools; the voxels follow "##}\n" here
 // whatever its length), then the voxels, x fastest. The whole file may be
 // gzip-compressed (.inr.gz): the header is then inflated in 256-byte blocks
-// and the voxels straight into the image. Inrimage carries no orientation.
+// and the voxels straight into the image; otherwise the voxels are read from
+// the file into the image. Inrimage carries no orientation.
 #include <map>
 #include <string>
 
@@ -119,15 +120,17 @@ void check_magic(const ImageSource& src, std::string_view head) {
 
 }  // namespace
 
-Image parse_inr(const ImageSource& src, std::string_view bytes) {
-  if (!is_gzip(bytes)) {
-    check_magic(src, bytes);
-    const std::size_t end = bytes.find(kEnd);
+Image parse_inr(const ImageSource& src, ByteSource& file) {
+  if (!is_gzip(file.head())) {
+    check_magic(src, file.head());
+    std::size_t end = std::string_view::npos;
+    while ((end = file.head().find(kEnd)) == std::string_view::npos && file.extend()) {
+    }
     if (end == std::string_view::npos) image_fail(src, "no end of header '##}'");
-    const ImageLayout layout = parse_header(src, bytes.substr(0, end));
-    return image_from_raw(src, layout, bytes.substr(end + kEnd.size()));
+    const ImageLayout layout = parse_header(src, file.head().substr(0, end));
+    return image_from_raw(src, layout, file, end + kEnd.size());
   }
-  Inflater in(bytes, src);
+  Inflater in(file.view(0, file.size()), src);
   std::string header;
   std::size_t end = std::string::npos;
   while (end == std::string::npos) {

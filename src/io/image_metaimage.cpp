@@ -6,6 +6,7 @@
 // axes one after another, as ITK reads it; coordinates are kept as stored
 // (ITK's LPS). MET_LONG and MET_ULONG are 4 bytes, as in MetaIO.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,34 +66,48 @@ ImageWordType element_type(const ImageSource& src, const std::string& name) {
 
 }  // namespace
 
-Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
+Image parse_metaimage(const ImageSource& src, ByteSource& file) {
   Keys keys;
-  std::string_view rest = bytes;
   std::string data_file;
-  int line_number = 0;
   bool found = false;
-  while (!rest.empty() && !found) {
-    const std::size_t eol = rest.find('\n');
-    const std::string_view line = trim(rest.substr(0, eol));
-    rest.remove_prefix(eol == std::string_view::npos ? rest.size() : eol + 1);
-    ++line_number;
-    if (line.empty()) continue;
-    const std::size_t eq = line.find('=');
-    if (eq == std::string_view::npos || trim(line.substr(0, eq)).empty()) {
-      if (line_number == 1) {
-        image_fail(src, "bad magic: line 1 is " + value_quoted(line) +
-                            " (expected a MetaImage 'Key = Value' line)");
+  // Where the voxels of a LOCAL file start.
+  std::size_t data_at = 0;
+  // The header is read in file.head(), again from the start with more of
+  // the file when its last line is cut.
+  for (bool more = true; more;) {
+    keys.clear();
+    data_file.clear();
+    found = more = false;
+    const std::string_view bytes = file.head();
+    std::string_view rest = bytes;
+    int line_number = 0;
+    while (!rest.empty() && !found) {
+      const std::size_t eol = rest.find('\n');
+      if (eol == std::string_view::npos && !file.whole()) break;
+      const std::string_view line = trim(rest.substr(0, eol));
+      rest.remove_prefix(eol == std::string_view::npos ? rest.size() : eol + 1);
+      ++line_number;
+      if (line.empty()) continue;
+      const std::size_t eq = line.find('=');
+      if (eq == std::string_view::npos || trim(line.substr(0, eq)).empty()) {
+        if (line_number == 1) {
+          image_fail(src, "bad magic: line 1 is " + value_quoted(line) +
+                              " (expected a MetaImage 'Key = Value' line)");
+        }
+        image_fail(src, "line " + std::to_string(line_number) + ": malformed header line " +
+                            value_quoted(line));
       }
-      image_fail(src, "line " + std::to_string(line_number) + ": malformed header line " +
-                          value_quoted(line));
+      const std::string key = lower(trim(line.substr(0, eq)));
+      const std::string value(trim(line.substr(eq + 1)));
+      if (key == "elementdatafile") {
+        data_file = value;
+        found = true;
+      }
+      keys[key] = value;
     }
-    const std::string key = lower(trim(line.substr(0, eq)));
-    const std::string value(trim(line.substr(eq + 1)));
-    if (key == "elementdatafile") {
-      data_file = value;
-      found = true;
-    }
-    keys[key] = value;
+    more = !found && !file.whole();
+    if (more) file.extend();
+    data_at = bytes.size() - rest.size();
   }
   if (!found) image_fail(src, "missing key ElementDataFile");
 
@@ -147,28 +162,32 @@ Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
   check_geometry(src, layout);
   const bool compressed = flag(src, keys, {"CompressedData"}, false);
 
-  std::string file_bytes;
-  std::string_view data = rest;
+  // The voxels: [at, data.size()) of the header's file or of the data file.
+  std::optional<ByteSource> data_file_bytes;
+  ByteSource* data = &file;
+  std::size_t at = data_at;
   const std::string l = lower(data_file);
   if (l != "local") {
     if (l == "list" || data_file.find('%') != std::string::npos || data_file.empty()) {
       image_fail(src, "unsupported ElementDataFile " + value_quoted(data_file) +
                           " (expected LOCAL or one file name)");
     }
-    file_bytes = read_data_file(src, data_file, "ElementDataFile");
-    data = file_bytes;
+    data = &data_file_bytes.emplace(data_file_path(src, data_file, "ElementDataFile"));
+    at = 0;
   }
+  const std::size_t available = data->size() - std::min(at, data->size());
   if (compressed) {
+    std::size_t size = available;
     if (const std::string* s = find(keys, {"CompressedDataSize"})) {
       const auto n = parse_integer(*s);
       if (!n || *n < 0) image_fail(src, "malformed CompressedDataSize " + value_quoted(*s));
-      if (std::size_t(*n) > data.size()) {
+      if (std::size_t(*n) > available) {
         image_fail(src, "CompressedDataSize " + std::to_string(*n) + " is more than the " +
-                            std::to_string(data.size()) + " bytes of data");
+                            std::to_string(available) + " bytes of data");
       }
-      data = data.substr(0, std::size_t(*n));
+      size = std::size_t(*n);
     }
-    Inflater in(data, src);
+    Inflater in(data->view(at, size), src);
     return image_from_stream(src, layout, in);
   }
   if (const std::string* h = find(keys, {"HeaderSize"})) {
@@ -178,12 +197,12 @@ Image parse_metaimage(const ImageSource& src, std::string_view bytes) {
       // The voxels are the data's last bytes.
       const std::size_t need =
           checked_image_bytes(layout.dims, layout.type, src.max_bytes, read_context(src.name));
-      data = data.substr(data.size() > need ? data.size() - need : 0);
+      at += available > need ? available - need : 0;
     } else {
-      data = data.substr(std::min(std::size_t(*n), data.size()));
+      at += std::min(std::size_t(*n), available);
     }
   }
-  return image_from_raw(src, layout, data);
+  return image_from_raw(src, layout, *data, at);
 }
 
 }  // namespace tessa::io

@@ -248,9 +248,11 @@ std::size_t data_offset(const ImageSource& src, const Header& h, std::size_t min
 
 }  // namespace
 
-Image parse_nifti(const ImageSource& src, std::string_view bytes) {
+Image parse_nifti(const ImageSource& src, ByteSource& file) {
   bool swap = false;
-  if (!is_gzip(bytes)) {
+  if (!is_gzip(file.head())) {
+    // The longest header; the voxels are read from the file.
+    const std::string_view bytes = file.view(0, 540);
     const std::size_t size = header_size(src, bytes.substr(0, 4), swap);
     if (bytes.size() < size) {
       image_fail(src, "truncated header: " + std::to_string(bytes.size()) + " of " +
@@ -259,9 +261,9 @@ Image parse_nifti(const ImageSource& src, std::string_view bytes) {
     const Header h = decode_header(src, bytes.substr(0, size), swap, false);
     const ImageLayout layout = layout_of(src, h, swap);
     const std::size_t offset = data_offset(src, h, size);
-    return image_from_raw(src, layout, bytes.substr(std::min(offset, bytes.size())));
+    return image_from_raw(src, layout, file, offset);
   }
-  Inflater in(bytes, src);
+  Inflater in(file.view(0, file.size()), src);
   char head[540];
   const std::size_t got4 = in.read(head, 4);
   const std::size_t size = header_size(src, std::string_view(head, got4), swap);
@@ -277,7 +279,7 @@ Image parse_nifti(const ImageSource& src, std::string_view bytes) {
   return image_from_stream(src, layout, in);
 }
 
-Image parse_nifti_pair(const ImageSource& src, std::string_view hdr, std::string_view img) {
+Image parse_nifti_pair(const ImageSource& src, std::string_view hdr, ByteSource& img) {
   bool swap = false;
   const std::size_t size = header_size(src, hdr.substr(0, 4), swap);
   if (hdr.size() < size) {
@@ -287,7 +289,7 @@ Image parse_nifti_pair(const ImageSource& src, std::string_view hdr, std::string
   const Header h = decode_header(src, hdr.substr(0, size), swap, true);
   const ImageLayout layout = layout_of(src, h, swap);
   const std::size_t offset = data_offset(src, h, 0);
-  return image_from_bytes(src, layout, img.substr(std::min(offset, img.size())), false);
+  return image_from_bytes(src, layout, img, offset, false);
 }
 
 }  // namespace tessa::io

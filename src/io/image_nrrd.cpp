@@ -4,10 +4,12 @@
 // Encodings raw and gzip; dimension 3. "space directions" give the voxel
 // size (the vectors' lengths) and the axes (the vectors normalized), else
 // "spacings" along the identity; "space origin" the origin, kept in the
-// file's space (no LPS/RAS flip).
+// file's space (no LPS/RAS flip). Raw voxels are read from the file into the
+// image.
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "io/file_text.hpp"
@@ -77,41 +79,60 @@ std::optional<Vec3> take_vector(std::string_view& s) {
 
 }  // namespace
 
-Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
-  const std::string_view magic = bytes.substr(0, 8);
+Image parse_nrrd(const ImageSource& src, ByteSource& file) {
+  const std::string_view magic = file.head().substr(0, 8);
   if (magic.size() < 8 || magic.substr(0, 7) != "NRRD000" || magic[7] < '1' || magic[7] > '9') {
     image_fail(src, "bad magic " + value_quoted(magic) + " (expected 'NRRD0001' to 'NRRD0005')");
   }
   std::map<std::string, std::string> fields;
-  std::string_view rest = bytes;
-  int line_number = 0;
   bool blank = false;
-  while (!rest.empty()) {
-    const std::size_t eol = rest.find('\n');
-    std::string_view line = rest.substr(0, eol);
-    rest.remove_prefix(eol == std::string_view::npos ? rest.size() : eol + 1);
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line_number == 1) continue;
-    if (line.empty()) {
-      blank = true;
-      break;
+  // Where the voxels of an attached header start.
+  std::size_t data_at = 0;
+  // The header is read in file.head(), again from the start with more of
+  // the file when its last line is cut.
+  for (bool more = true; more;) {
+    fields.clear();
+    blank = more = false;
+    const std::string_view bytes = file.head();
+    std::string_view rest = bytes;
+    int line_number = 0;
+    while (true) {
+      if (rest.empty()) {
+        more = !file.whole();
+        break;
+      }
+      const std::size_t eol = rest.find('\n');
+      if (eol == std::string_view::npos && !file.whole()) {
+        more = true;
+        break;
+      }
+      std::string_view line = rest.substr(0, eol);
+      rest.remove_prefix(eol == std::string_view::npos ? rest.size() : eol + 1);
+      ++line_number;
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      if (line_number == 1) continue;
+      if (line.empty()) {
+        blank = true;
+        break;
+      }
+      if (line[0] == '#') continue;
+      const std::size_t kv = line.find(":=");
+      const std::size_t colon = line.find(": ");
+      if (kv != std::string_view::npos && (colon == std::string_view::npos || kv < colon)) continue;
+      if (colon == std::string_view::npos) {
+        image_fail(src, "line " + std::to_string(line_number) + ": malformed field " +
+                            value_quoted(line) + " (expected 'field: value')");
+      }
+      std::string key = lower(trim(line.substr(0, colon)));
+      if (key == "datafile") key = "data file";
+      fields[key] = std::string(trim(line.substr(colon + 2)));
+      // A list of data files follows "data file: LIST": not read.
+      if (key == "data file" && lower(fields[key]) == "list") {
+        image_fail(src, "unsupported data file 'LIST' (expected one file name)");
+      }
     }
-    if (line[0] == '#') continue;
-    const std::size_t kv = line.find(":=");
-    const std::size_t colon = line.find(": ");
-    if (kv != std::string_view::npos && (colon == std::string_view::npos || kv < colon)) continue;
-    if (colon == std::string_view::npos) {
-      image_fail(src, "line " + std::to_string(line_number) + ": malformed field " +
-                          value_quoted(line) + " (expected 'field: value')");
-    }
-    std::string key = lower(trim(line.substr(0, colon)));
-    if (key == "datafile") key = "data file";
-    fields[key] = std::string(trim(line.substr(colon + 2)));
-    // A list of data files follows "data file: LIST": not read.
-    if (key == "data file" && lower(fields[key]) == "list") {
-      image_fail(src, "unsupported data file 'LIST' (expected one file name)");
-    }
+    if (more) file.extend();
+    data_at = bytes.size() - rest.size();
   }
   const auto field = [&](const char* name) -> const std::string* {
     const auto it = fields.find(name);
@@ -191,23 +212,27 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
   }
   check_geometry(src, layout);
 
-  std::string file_bytes;
-  std::string_view data = rest;
-  if (const std::string* file = field("data file")) {
-    if (file->find(' ') != std::string::npos && file->find('%') != std::string::npos) {
-      image_fail(src, "unsupported data file " + value_quoted(*file) + " (expected one file name)");
+  // The voxels: [at, data.size()) of the header's file or of the data file.
+  std::optional<ByteSource> data_file;
+  ByteSource* data = &file;
+  std::size_t at = data_at;
+  if (const std::string* name = field("data file")) {
+    if (name->find(' ') != std::string::npos && name->find('%') != std::string::npos) {
+      image_fail(src, "unsupported data file " + value_quoted(*name) + " (expected one file name)");
     }
-    file_bytes = read_data_file(src, *file, "data file");
-    data = file_bytes;
+    data = &data_file.emplace(data_file_path(src, *name, "data file"));
+    at = 0;
   } else if (!blank) {
     image_fail(src, "no blank line ending the header (and no data file field)");
   }
   if (const std::string* ls = field("line skip")) {
     const auto n = parse_integer(*ls);
     if (!n || *n < 0) image_fail(src, "malformed line skip " + value_quoted(*ls));
-    for (long long i = 0; i < *n && !data.empty(); ++i) {
-      const std::size_t eol = data.find('\n');
-      data.remove_prefix(eol == std::string_view::npos ? data.size() : eol + 1);
+    for (long long i = 0; i < *n && at < data->size(); ++i) {
+      std::size_t eol = std::string_view::npos;
+      while ((eol = data->head().find('\n', at)) == std::string_view::npos && data->extend()) {
+      }
+      at = eol == std::string_view::npos ? data->size() : eol + 1;
     }
   }
   long long byte_skip = 0;
@@ -217,19 +242,21 @@ Image parse_nrrd(const ImageSource& src, std::string_view bytes) {
       image_fail(src, "malformed byte skip " + value_quoted(*bs));
     byte_skip = *n;
   }
+  at = std::min(at, data->size());
+  const std::size_t available = data->size() - at;
   if (!gzip) {
     if (byte_skip == -1) {
       const std::size_t need =
           checked_image_bytes(layout.dims, layout.type, src.max_bytes, read_context(src.name));
-      data = data.substr(data.size() > need ? data.size() - need : 0);
+      at += available > need ? available - need : 0;
     } else {
-      data = data.substr(std::min(std::size_t(byte_skip), data.size()));
+      at += std::min(std::size_t(byte_skip), available);
     }
-    return image_from_raw(src, layout, data);
+    return image_from_raw(src, layout, *data, at);
   }
   // The byte skip of a compressed encoding counts decompressed bytes.
   checked_image_bytes(layout.dims, layout.type, src.max_bytes, read_context(src.name));
-  Inflater in(data, src);
+  Inflater in(data->view(at, available), src);
   in.skip(std::size_t(byte_skip));
   return image_from_stream(src, layout, in);
 }

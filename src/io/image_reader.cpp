@@ -4,6 +4,7 @@
 // image_inr.cpp, image_nifti.cpp, image_metaimage.cpp and image_nrrd.cpp.
 #include <algorithm>
 #include <bit>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -11,7 +12,12 @@
 #include <limits>
 #include <new>
 #include <string>
+#include <system_error>
 #include <vector>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "io/file_text.hpp"
 #include "io/image_format.hpp"
@@ -205,13 +211,103 @@ bool Inflater::at_end() {
   return false;
 }
 
-Image image_from_raw(const ImageSource& src, const ImageLayout& layout, std::string_view data) {
+namespace {
+
+// First bytes a file source holds, and its smallest growth.
+constexpr std::size_t kHeadBytes = std::size_t{1} << 16;
+
+[[noreturn]] void file_fail(const std::string& path, const char* what, int error) {
+  throw InputError(read_context(path) + ": " + what + " (" +
+                   std::generic_category().message(error) + ")");
+}
+
+}  // namespace
+
+ByteSource::ByteSource(std::string_view bytes) : bytes_(bytes), size_(bytes.size()) {}
+
+ByteSource::ByteSource(const std::string& path) : memory_(false), path_(path) {
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0) file_fail(path_, "cannot open", errno);
+  struct stat st {};
+  if (fstat(fd_, &st) == 0 && S_ISREG(st.st_mode)) {
+    size_ = std::size_t(st.st_size);
+    grow_to(kHeadBytes);
+    return;
+  }
+  // Not a regular file (a pipe): its size is known once it is all read.
+  char buf[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(fd_, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) file_fail(path_, "read failed", errno);
+    if (n == 0) break;
+    buffer_.append(buf, std::size_t(n));
+  }
+  size_ = buffer_.size();
+}
+
+ByteSource::~ByteSource() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void ByteSource::read_file(std::size_t offset, char* out, std::size_t n) {
+  while (n > 0) {
+    const ssize_t got =
+        ::pread(fd_, out, std::min<std::size_t>(n, std::size_t{1} << 30), off_t(offset));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) file_fail(path_, "read failed", errno);
+    if (got == 0) {
+      throw InputError(read_context(path_) + ": read failed (the file became shorter: " +
+                       std::to_string(offset) + " of " + std::to_string(size_) + " bytes)");
+    }
+    out += got, offset += std::size_t(got), n -= std::size_t(got);
+  }
+}
+
+void ByteSource::grow_to(std::size_t n) {
+  n = std::min(n, size_);
+  const std::size_t have = buffer_.size();
+  if (memory_ || n <= have) return;
+  buffer_.resize(n);
+  try {
+    read_file(have, buffer_.data() + have, n - have);
+  } catch (...) {
+    buffer_.resize(have);
+    throw;
+  }
+}
+
+bool ByteSource::extend() {
+  if (whole()) return false;
+  grow_to(std::max(2 * buffer_.size(), kHeadBytes));
+  return true;
+}
+
+std::string_view ByteSource::view(std::size_t offset, std::size_t n) {
+  offset = std::min(offset, size_);
+  n = std::min(n, size_ - offset);
+  grow_to(offset + n);
+  return head().substr(offset, n);
+}
+
+void ByteSource::read(std::size_t offset, void* out, std::size_t n) {
+  const std::string_view h = head();
+  if (offset <= h.size() && n <= h.size() - offset) {
+    std::memcpy(out, h.data() + offset, n);
+    return;
+  }
+  read_file(offset, static_cast<char*>(out), n);
+}
+
+Image image_from_raw(const ImageSource& src, const ImageLayout& layout, ByteSource& in,
+                     std::size_t offset) {
+  const std::size_t have = in.size() - std::min(offset, in.size());
   const std::size_t need =
       checked_image_bytes(layout.dims, layout.type, src.max_bytes, read_context(src.name));
-  if (data.size() < need) image_fail(src, data_sizes(data.size(), need));
-  if (data.size() > need) image_fail(src, "too much data: " + data_sizes(data.size(), need));
+  if (have < need) image_fail(src, data_sizes(have, need));
+  if (have > need) image_fail(src, "too much data: " + data_sizes(have, need));
   Image image = empty_image(src, layout);
-  std::memcpy(image.data(), data.data(), need);
+  in.read(in.size() - have, image.data(), need);
   to_native(image, layout.big_endian);
   return image;
 }
@@ -256,14 +352,15 @@ Image image_from_stream(const ImageSource& src, const ImageLayout& layout, Infla
   return image;
 }
 
-Image image_from_bytes(const ImageSource& src, const ImageLayout& layout, std::string_view data,
-                       bool compressed) {
-  if (!compressed && !is_gzip(data)) return image_from_raw(src, layout, data);
-  Inflater in(data, src);
-  return image_from_stream(src, layout, in);
+Image image_from_bytes(const ImageSource& src, const ImageLayout& layout, ByteSource& in,
+                       std::size_t offset, bool compressed) {
+  offset = std::min(offset, in.size());
+  if (!compressed && !is_gzip(in.view(offset, 2))) return image_from_raw(src, layout, in, offset);
+  Inflater inflater(in.view(offset, in.size() - offset), src);
+  return image_from_stream(src, layout, inflater);
 }
 
-std::string read_data_file(const ImageSource& src, const std::string& file, const char* key) {
+std::string data_file_path(const ImageSource& src, const std::string& file, const char* key) {
   if (src.from_memory) {
     image_fail(src, "the data file " + value_quoted(file) + " (" + key +
                         ") cannot be read from memory: there is no folder to find it in");
@@ -275,8 +372,7 @@ std::string read_data_file(const ImageSource& src, const std::string& file, cons
     // Named as the header names it, beside the header.
     image_fail(src, "the data file " + value_quoted(file) + " (" + key + ") does not exist");
   }
-  const FileText text = slurp(p.string());
-  return std::string(text.view());
+  return p.string();
 }
 
 std::string_view trim(std::string_view s) {
@@ -374,20 +470,21 @@ Format format_of(const io::ImageSource& src) {
                  ".mha, .mhd, .nrrd or .nhdr)");
 }
 
-Image parse(const io::ImageSource& src, std::string_view bytes, Format format,
-            std::string_view pair_img) {
-  if (bytes.empty()) io::image_fail(src, "empty file");
+// One file's image (not a NIfTI pair, read by read_image itself).
+Image parse(const io::ImageSource& src, io::ByteSource& in, Format format) {
+  if (in.size() == 0) io::image_fail(src, "empty file");
   switch (format) {
     case Format::inr:
-      return io::parse_inr(src, bytes);
+      return io::parse_inr(src, in);
     case Format::nifti:
-      return io::parse_nifti(src, bytes);
+      return io::parse_nifti(src, in);
     case Format::nifti_pair:
-      return io::parse_nifti_pair(src, bytes, pair_img);
+      // read_image reads a pair itself; from memory only an empty one gets here.
+      io::image_fail(src, "a NIfTI .hdr needs its .img: there is no folder to find it in");
     case Format::metaimage:
-      return io::parse_metaimage(src, bytes);
+      return io::parse_metaimage(src, in);
     case Format::nrrd:
-      return io::parse_nrrd(src, bytes);
+      return io::parse_nrrd(src, in);
   }
   return {};
 }
@@ -411,12 +508,12 @@ Image read_image(const std::string& path, const ImageReadOptions& options) {
       const io::FileText header = io::slurp(hdr);
       src.name = hdr;
       if (header.size == 0) io::image_fail(src, "empty file");
-      const std::string data = io::read_data_file(
-          src, std::filesystem::path(img).filename().string(), "the .img of the pair");
-      return parse(src, header.view(), format, data);
+      io::ByteSource data(io::data_file_path(src, std::filesystem::path(img).filename().string(),
+                                             "the .img of the pair"));
+      return io::parse_nifti_pair(src, header.view(), data);
     }
-    const io::FileText text = io::slurp(path);
-    return parse(src, text.view(), format, {});
+    io::ByteSource in(path);
+    return parse(src, in, format);
   } catch (const std::bad_alloc&) {
     io::image_fail(src, "out of memory");
   }
@@ -430,7 +527,8 @@ Image read_image_bytes(std::string_view name, std::string_view bytes,
     io::image_fail(src, "a NIfTI .hdr needs its .img: there is no folder to find it in");
   }
   try {
-    return parse(src, bytes, format, {});
+    io::ByteSource in(bytes);
+    return parse(src, in, format);
   } catch (const std::bad_alloc&) {
     io::image_fail(src, "out of memory");
   }

@@ -487,6 +487,40 @@ TEST(ImageReadWrite, NrrdVariants) {
   EXPECT_EQ(p.value(1), 9);
 }
 
+// A file's header is read in pieces (64 KiB first) and its voxels straight
+// into the image: a header longer than the first piece, lines cut at its end,
+// and a truncated or oversized file read as from memory, with the same
+// messages.
+TEST(ImageReadWrite, FilesReadAsMemory) {
+  const Image image = sample(T::u16, false);
+  const auto padded = [](std::string bytes, std::size_t at, const std::string& line) {
+    std::string pad;
+    while (pad.size() < 200000) pad += line;
+    return bytes.insert(at, pad);
+  };
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const char* ext : {".inr", ".nrrd", ".mha", ".nii"}) {
+    const std::string path = scratch(std::string("long") + ext);
+    write_image(path, image);
+    std::string bytes = read_file(path);
+    const std::string e = ext;
+    if (e == ".inr") bytes = padded(bytes, bytes.find("##}\n"), "#a comment line\n");
+    if (e == ".nrrd") bytes = padded(bytes, bytes.find('\n') + 1, "# a comment line\n");
+    if (e == ".mha") bytes = padded(bytes, 0, "Comment = a comment line\n");
+    files.emplace_back(path, bytes);
+  }
+  for (const auto& [path, bytes] : files) {
+    write_file(path, bytes);
+    expect_same(read_image(path), image, path);
+    for (const std::string& changed : {bytes.substr(0, bytes.size() - 1), bytes + "x"}) {
+      write_file(path, changed);
+      const std::string from_file = error_of([&] { read_image(path); });
+      EXPECT_NE(from_file, "") << path;
+      EXPECT_EQ(from_file, error_of([&] { read_image_bytes(path, changed); })) << path;
+    }
+  }
+}
+
 TEST(ImageReadWrite, HugeClaimsAreRefusedBeforeAllocating) {
   // 10^12 voxels in a few bytes of gzip: refused by the limit.
   const std::string header =
