@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
 #include <random>
-#include <map>
 #include <set>
 
 #include "domain/labeled_domain.hpp"
@@ -68,7 +68,8 @@ int plain_label(const Image& image, const Vec3& q) {
     const long i = i0 + (c & 1), j = j0 + ((c >> 1) & 1), k = k0 + ((c >> 2) & 1);
     const double w = (c & 1 ? q.x - i0 : 1 - (q.x - i0)) * (c & 2 ? q.y - j0 : 1 - (q.y - j0)) *
                      (c & 4 ? q.z - k0 : 1 - (q.z - k0));
-    const bool in = i >= 0 && j >= 0 && k >= 0 && i < long(d[0]) && j < long(d[1]) && k < long(d[2]);
+    const bool in =
+        i >= 0 && j >= 0 && k >= 0 && i < long(d[0]) && j < long(d[1]) && k < long(d[2]);
     score[in ? int(image.value(i, j, k)) : 0] += w;
   }
   int best = score.begin()->first;
