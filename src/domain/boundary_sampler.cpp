@@ -258,7 +258,8 @@ struct Clustered {
 // belong together; edges are shared by neighbouring cells, so a cluster
 // follows a connected patch component across the grid. Clusters are
 // numbered in order of their first crossing.
-Clustered cluster_edges(const Lattice& grid, std::span<const int> labels,
+template <class Label>
+Clustered cluster_edges(const Lattice& grid, std::span<const Label> labels,
                         const std::function<int(int, int)>& patch) {
   Clustered out;
   std::vector<Crossing>& crossings = out.crossings;
@@ -335,7 +336,8 @@ Clustered cluster_edges(const Lattice& grid, std::span<const int> labels,
 // Small clusters (a component about a cell across) have too few edge
 // crossings to spread points on: add the cell diagonals from their grid
 // points that cross the same patch (labels are already known there).
-void add_diagonals(const Lattice& grid, std::span<const int> labels,
+template <class Label>
+void add_diagonals(const Lattice& grid, std::span<const Label> labels,
                    const std::function<int(int, int)>& patch, Clustered& c) {
   for (std::size_t cluster = 0; cluster < c.members.size(); ++cluster) {
     std::vector<std::uint32_t>& members = c.members[cluster];
@@ -455,9 +457,11 @@ void check_grid(const SamplingGrid& grid) {
 
 }  // namespace
 
-std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
-                                               std::span<const int> labels,
-                                               const BoundaryQueries& queries, int n) {
+namespace {
+
+template <class Label>
+std::vector<SurfacePoint> sample(const SamplingGrid& grid, std::span<const Label> labels,
+                                 const BoundaryQueries& queries, int n) {
   check_grid(grid);
   if (labels.size() != grid.point_count()) {
     throw DomainError("sampling grid of " + std::to_string(grid.point_count()) + " points given " +
@@ -486,6 +490,26 @@ std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
     if (hit) points.push_back(*hit);  // always, unless the labels disagree with the domain
   }
   return drop_duplicates(points, queries.tolerance);
+}
+
+}  // namespace
+
+std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
+                                               std::span<const int> labels,
+                                               const BoundaryQueries& queries, int n) {
+  return sample(grid, labels, queries, n);
+}
+
+std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
+                                               std::span<const std::uint16_t> labels,
+                                               const BoundaryQueries& queries, int n) {
+  return sample(grid, labels, queries, n);
+}
+
+std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
+                                               std::span<const std::uint8_t> labels,
+                                               const BoundaryQueries& queries, int n) {
+  return sample(grid, labels, queries, n);
 }
 
 std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <span>
@@ -80,6 +81,15 @@ struct BoundaryQueries {
 // finite.
 std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
                                                std::span<const int> labels,
+                                               const BoundaryQueries& queries, int n);
+// The same with labels of 16 or 8 bits (every label of a domain fits 16:
+// kMaxLabel), a half or a quarter of the memory for a large grid; the same
+// labels give the same points.
+std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
+                                               std::span<const std::uint16_t> labels,
+                                               const BoundaryQueries& queries, int n);
+std::vector<SurfacePoint> sample_grid_boundary(const SamplingGrid& grid,
+                                               std::span<const std::uint8_t> labels,
                                                const BoundaryQueries& queries, int n);
 
 // The same with each grid point labeled by label(point), called in grid

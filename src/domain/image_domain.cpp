@@ -519,39 +519,50 @@ std::vector<SurfacePoint> ImageDomain::initial_points(int n, uint64_t /*seed*/) 
   for (int a = 0; a < 3; ++a) {
     grid.cells[a] = static_cast<int>((crop_hi_[a] - crop_lo_[a] + stride_ - 1) / stride_);
   }
-  std::vector<int> labels(grid.point_count());
+  // Labels of 8 bits when they fit (gray images, most segmentations), else 16.
   const bool direct = !gray_ && weights_.empty();
-  with_word_type(image_->word_type(), [&](auto t) {
-    using T = decltype(t);
-    const std::byte* data = image_->data();
-    std::size_t g = 0;
-    for (int k = 0; k <= grid.cells[2]; ++k) {
-      const long vk = crop_lo_[2] + static_cast<long>(k) * stride_;
-      for (int j = 0; j <= grid.cells[1]; ++j) {
-        const long vj = crop_lo_[1] + static_cast<long>(j) * stride_;
-        for (int i = 0; i <= grid.cells[0]; ++i, ++g) {
-          const long vi = crop_lo_[0] + static_cast<long>(i) * stride_;
-          const bool in = vi >= 0 && vj >= 0 && vk >= 0 && vi < n_[0] && vj < n_[1] && vk < n_[2];
-          if (!in) {
-            labels[g] = 0;
-          } else if (direct) {
-            const int l = static_cast<int>(
-                word<T>(data, static_cast<std::size_t>(vi + n_[0] * (vj + n_[1] * vk))));
-            labels[g] = l == outside_label_ ? 0 : l;
-          } else {
-            labels[g] = label_at_index(Vec3{double(vi), double(vj), double(vk)});
+  auto fill = [&](auto& labels) {
+    using L = typename std::remove_reference_t<decltype(labels)>::value_type;
+    labels.resize(grid.point_count());
+    with_word_type(image_->word_type(), [&](auto t) {
+      using T = decltype(t);
+      const std::byte* data = image_->data();
+      std::size_t g = 0;
+      for (int k = 0; k <= grid.cells[2]; ++k) {
+        const long vk = crop_lo_[2] + static_cast<long>(k) * stride_;
+        for (int j = 0; j <= grid.cells[1]; ++j) {
+          const long vj = crop_lo_[1] + static_cast<long>(j) * stride_;
+          for (int i = 0; i <= grid.cells[0]; ++i, ++g) {
+            const long vi = crop_lo_[0] + static_cast<long>(i) * stride_;
+            const bool in = vi >= 0 && vj >= 0 && vk >= 0 && vi < n_[0] && vj < n_[1] && vk < n_[2];
+            int label = 0;
+            if (in && direct) {
+              label = static_cast<int>(
+                  word<T>(data, static_cast<std::size_t>(vi + n_[0] * (vj + n_[1] * vk))));
+              if (label == outside_label_) label = 0;
+            } else if (in) {
+              label = label_at_index(Vec3{double(vi), double(vj), double(vk)});
+            }
+            labels[g] = static_cast<L>(label);
           }
         }
       }
-    }
-  });
+    });
+  };
   BoundaryQueries queries;
   queries.intersect = [this](const Vec3& a, const Vec3& b) {
     return intersect(to_world(a), to_world(b));
   };
   queries.patch = [](int a, int b) { return patch_index(a, b); };
   queries.tolerance = error_bound_;
-  return sample_grid_boundary(grid, labels, queries, n);
+  if (max_label_ <= 255) {
+    std::vector<std::uint8_t> labels;
+    fill(labels);
+    return sample_grid_boundary(grid, std::span<const std::uint8_t>(labels), queries, n);
+  }
+  std::vector<std::uint16_t> labels;
+  fill(labels);
+  return sample_grid_boundary(grid, std::span<const std::uint16_t>(labels), queries, n);
 }
 
 double ImageDomain::sampling_resolution() const {

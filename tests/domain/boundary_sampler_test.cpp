@@ -132,13 +132,25 @@ TEST(BoundarySampler, LabelsInBulkGiveTheSamePoints) {
   const LabelingFunction label = boxes_label(kTwoBoxes);
   const SamplingGrid grid = cube_grid();
   const std::vector<int> labels = labels_in_bulk(grid, label);
+  // The same labels in 16 and 8 bits, too.
+  const std::vector<std::uint16_t> labels16(labels.begin(), labels.end());
+  const std::vector<std::uint8_t> labels8(labels.begin(), labels.end());
   for (const int n : {0, 25}) {
     const auto a = sample_grid_boundary(grid, label, queries_for(label), n);
     const auto b = sample_grid_boundary(grid, labels, queries_for(label), n);
+    const auto c =
+        sample_grid_boundary(grid, std::span<const std::uint16_t>(labels16), queries_for(label), n);
+    const auto d =
+        sample_grid_boundary(grid, std::span<const std::uint8_t>(labels8), queries_for(label), n);
     ASSERT_EQ(a.size(), b.size());
+    ASSERT_EQ(a.size(), c.size());
+    ASSERT_EQ(a.size(), d.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(a[i].point, b[i].point);
       EXPECT_EQ(a[i].patch, b[i].patch);
+      EXPECT_EQ(a[i].point, c[i].point);
+      EXPECT_EQ(a[i].point, d[i].point);
+      EXPECT_EQ(a[i].patch, d[i].patch);
     }
   }
 }
