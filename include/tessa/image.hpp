@@ -141,12 +141,15 @@ struct LabeledImageOptions {
   // too. When it is not 0, no voxel may be 0 (0 is the mesher's "outside").
   int outside_label = 0;
   // Smooth boundaries: each label's indicator is blurred by a Gaussian of
-  // `label_weights_sigma` voxels and a point takes the label whose blurred
-  // indicator, trilinearly interpolated, is largest; the surfaces then show
-  // no voxel stairs. Off: the label whose voxels have the largest trilinear
-  // weight at the point.
+  // `label_weights_sigma` voxels and, in a cell whose 8 voxels do not all
+  // agree, a point takes the label whose blurred indicator, trilinearly
+  // interpolated, is largest (exact where two labels meet; where more do,
+  // a voxel's remainder is shared evenly among the other labels of the
+  // cell); the surfaces then show no voxel stairs, and a curved one moves
+  // inwards by about sigma^2 / R voxels (docs/images.md). Off: the label
+  // whose voxels have the largest trilinear weight at the point.
   bool label_weights = false;
-  double label_weights_sigma = 1.0;  // voxels, in (0, 8]
+  double label_weights_sigma = 1.0;  // voxels, in (0, 2]
   // Bisection stops when the bracket is shorter than relative_error times the
   // image box's diagonal.
   double relative_error = 1e-3;
