@@ -163,8 +163,9 @@ std::unique_ptr<Domain> make_labeled_image_domain(std::shared_ptr<const Image> i
 
 // A gray-level image: the domain is where the trilinear interpolation of the
 // voxel values is above iso_value (or below, with inside_above = false), as
-// one subdomain (1) bounded by patch 1. Outside the image the value is
-// value_outside.
+// one subdomain (1) bounded by patch 1. The voxels just beyond the image have
+// value_outside (interpolated with the image's own in the layer around it);
+// farther out everything is outside, so the image box closes the domain.
 struct GrayImageOptions {
   double iso_value = 0;
   bool inside_above = true;
@@ -173,7 +174,9 @@ struct GrayImageOptions {
 };
 
 // Throws DomainError for an empty image, a non-finite iso value, value
-// outside or relative error, or a NaN voxel (named).
+// outside or relative error, a NaN or infinite voxel (named), or an image with
+// no voxel on the inside side of the iso value (when value_outside is not
+// either).
 std::unique_ptr<Domain> make_gray_image_domain(std::shared_ptr<const Image> image,
                                                const GrayImageOptions& options);
 
