@@ -4,8 +4,10 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "domain/image_bytes.hpp"
+#include "domain/image_words.hpp"
 #include "tessa/error.hpp"
 #include "tessa/image.hpp"
 
@@ -68,18 +70,6 @@ Image::Image(std::array<std::size_t, 3> dims, ImageWordType type, std::size_t ma
 
 namespace {
 
-template <class T>
-T load(const std::byte* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-template <class T>
-void store(std::byte* p, T v) {
-  std::memcpy(p, &v, sizeof v);
-}
-
 // v rounded to nearest and clamped to T's range (NaN: 0).
 template <class T>
 T to_integer(double v) {
@@ -96,64 +86,29 @@ T to_integer(double v) {
 }  // namespace
 
 double Image::value(std::size_t voxel) const {
-  const std::byte* p = data_.data() + voxel * word_size(type_);
-  switch (type_) {
-    case ImageWordType::u8:
-      return load<std::uint8_t>(p);
-    case ImageWordType::i8:
-      return load<std::int8_t>(p);
-    case ImageWordType::u16:
-      return load<std::uint16_t>(p);
-    case ImageWordType::i16:
-      return load<std::int16_t>(p);
-    case ImageWordType::u32:
-      return load<std::uint32_t>(p);
-    case ImageWordType::i32:
-      return load<std::int32_t>(p);
-    case ImageWordType::u64:
-      return double(load<std::uint64_t>(p));
-    case ImageWordType::i64:
-      return double(load<std::int64_t>(p));
-    case ImageWordType::f32:
-      return load<float>(p);
-    case ImageWordType::f64:
-      return load<double>(p);
-  }
-  return 0;
+  return domain::with_word_type(type_, [&](auto t) {
+    return static_cast<double>(domain::word<decltype(t)>(data_.data(), voxel));
+  });
 }
 
 void Image::set(std::size_t voxel, double v) {
-  std::byte* p = data_.data() + voxel * word_size(type_);
-  switch (type_) {
-    case ImageWordType::u8:
-      return store(p, to_integer<std::uint8_t>(v));
-    case ImageWordType::i8:
-      return store(p, to_integer<std::int8_t>(v));
-    case ImageWordType::u16:
-      return store(p, to_integer<std::uint16_t>(v));
-    case ImageWordType::i16:
-      return store(p, to_integer<std::int16_t>(v));
-    case ImageWordType::u32:
-      return store(p, to_integer<std::uint32_t>(v));
-    case ImageWordType::i32:
-      return store(p, to_integer<std::int32_t>(v));
-    case ImageWordType::u64:
-      return store(p, to_integer<std::uint64_t>(v));
-    case ImageWordType::i64:
-      return store(p, to_integer<std::int64_t>(v));
-    case ImageWordType::f32:
+  domain::with_word_type(type_, [&](auto t) {
+    using T = decltype(t);
+    T x;
+    if constexpr (std::is_integral_v<T>) {
+      x = to_integer<T>(v);
+    } else if constexpr (std::is_same_v<T, float>) {
       // Beyond float's range: the infinity IEEE conversion would give (the
       // cast itself is undefined there).
-      if (v > double(std::numeric_limits<float>::max())) {
-        return store(p, std::numeric_limits<float>::infinity());
-      }
-      if (v < -double(std::numeric_limits<float>::max())) {
-        return store(p, -std::numeric_limits<float>::infinity());
-      }
-      return store(p, float(v));
-    case ImageWordType::f64:
-      return store(p, v);
-  }
+      const double big = double(std::numeric_limits<float>::max());
+      x = v > big    ? std::numeric_limits<float>::infinity()
+          : v < -big ? -std::numeric_limits<float>::infinity()
+                     : float(v);
+    } else {
+      x = v;
+    }
+    std::memcpy(data_.data() + voxel * sizeof(T), &x, sizeof(T));
+  });
 }
 
 Vec3 Image::world(double i, double j, double k) const {

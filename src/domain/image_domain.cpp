@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <string>
 #include <type_traits>
 #include <utility>
 
+#include "domain/image_words.hpp"
 #include "domain/labeled_domain.hpp"
 #include "tessa/error.hpp"
 #include "util/format.hpp"
@@ -17,41 +17,6 @@ namespace tessa::domain {
 namespace {
 
 using util::format_point;
-
-// Calls f(T{}) with T the C++ type of the image's words.
-template <class F>
-decltype(auto) with_word_type(ImageWordType type, F&& f) {
-  switch (type) {
-    case ImageWordType::u8:
-      return f(std::uint8_t{});
-    case ImageWordType::i8:
-      return f(std::int8_t{});
-    case ImageWordType::u16:
-      return f(std::uint16_t{});
-    case ImageWordType::i16:
-      return f(std::int16_t{});
-    case ImageWordType::u32:
-      return f(std::uint32_t{});
-    case ImageWordType::i32:
-      return f(std::int32_t{});
-    case ImageWordType::u64:
-      return f(std::uint64_t{});
-    case ImageWordType::i64:
-      return f(std::int64_t{});
-    case ImageWordType::f32:
-      return f(float{});
-    case ImageWordType::f64:
-      return f(double{});
-  }
-  return f(std::uint8_t{});
-}
-
-template <class T>
-T word(const std::byte* data, std::size_t v) {
-  T t;
-  std::memcpy(&t, data + v * sizeof(T), sizeof(T));
-  return t;
-}
 
 std::string voxel_name(const Image& image, std::size_t v) {
   const auto& d = image.dims();
@@ -279,18 +244,7 @@ Vec3 ImageDomain::to_index(const Vec3& p) const {
 }
 
 Vec3 ImageDomain::to_world(const Vec3& q) const {
-  const Vec3 l{q.x * spacing_.x, q.y * spacing_.y, q.z * spacing_.z};
-  if (axis_aligned_) return origin_ + l;
-  const double* r = rot_;
-  return origin_ + Vec3{r[0] * l.x + r[1] * l.y + r[2] * l.z, r[3] * l.x + r[4] * l.y + r[5] * l.z,
-                        r[6] * l.x + r[7] * l.y + r[8] * l.z};
-}
-
-int ImageDomain::voxel_label(std::size_t v) const {
-  const int l = with_word_type(image_->word_type(), [&](auto t) {
-    return static_cast<int>(word<decltype(t)>(image_->data(), v));
-  });
-  return l == outside_label_ ? 0 : l;
+  return image_->world(q.x, q.y, q.z);
 }
 
 template <class T>

@@ -79,8 +79,6 @@ class ImageDomain final : public Domain {
   // or beyond the blocks.
   void build_blocks();
   int block_answer(long i0, long j0, long k0) const;
-  // The label of voxel v (the outside label mapped to 0).
-  int voxel_label(std::size_t v) const;
   template <class T>
   int labeled_at(const Vec3& q) const;
   template <class T>
